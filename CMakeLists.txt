@@ -1,0 +1,236 @@
+cmake_minimum_required(VERSION 3.16)
+project(legged_nmpc VERSION 0.1.0 LANGUAGES C CXX)
+
+# One CMakeLists.txt, two ways to build it:
+#  * plain CMake (`cmake -S . -B build`): the ROS-free core, the MuJoCo simulator wrapper, the
+#    command-line tools, tests and benchmarks;
+#  * colcon (catkin build type): the same, plus the ROS 1 nodes in nodes/. colcon's catkin task
+#    passes CATKIN_INSTALL_INTO_PREFIX_ROOT, which is how we tell the two apart; the option can
+#    also be set by hand.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  # The closed-loop tests run the robot in physics: an unoptimised build is 10-50x slower.
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+if(DEFINED CATKIN_INSTALL_INTO_PREFIX_ROOT OR DEFINED CATKIN_DEVEL_PREFIX)
+  set(_legged_nmpc_ros_default ON)
+else()
+  set(_legged_nmpc_ros_default OFF)
+endif()
+option(LEGGED_NMPC_WITH_ROS "Build the ROS 1 nodes (needs catkin and roscpp)" ${_legged_nmpc_ros_default})
+option(LEGGED_NMPC_BUILD_TESTS "Build the gtest suites" ON)
+option(LEGGED_NMPC_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
+option(LEGGED_NMPC_NATIVE "Compile with -march=native (faster, not portable)" OFF)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(LEGGED_NMPC_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Dependencies (all from Debian's packages, see scripts/deps.sh)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+find_package(mujoco QUIET)
+
+# SuiteSparse 5 (Debian 12) ships no CMake config: find the pieces the reference QP uses.
+find_path(SUITESPARSE_INCLUDE_DIR NAMES umfpack.h cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+foreach(_lib umfpack cholmod amd colamd suitesparseconfig)
+  find_library(SUITESPARSE_${_lib}_LIBRARY NAMES ${_lib} REQUIRED)
+  list(APPEND SUITESPARSE_LIBRARIES ${SUITESPARSE_${_lib}_LIBRARY})
+endforeach()
+
+# ---------------------------------------------------------------------------------------------
+# ROS (catkin) — only the nodes use it; the core never includes a ROS header.
+if(LEGGED_NMPC_WITH_ROS)
+  set(LEGGED_NMPC_CATKIN_COMPONENTS roscpp std_msgs geometry_msgs sensor_msgs nav_msgs
+      visualization_msgs)
+  find_package(catkin REQUIRED COMPONENTS ${LEGGED_NMPC_CATKIN_COMPONENTS})
+  catkin_package(
+    INCLUDE_DIRS include
+    LIBRARIES legged_nmpc_core
+    CATKIN_DEPENDS ${LEGGED_NMPC_CATKIN_COMPONENTS}
+    DEPENDS EIGEN3)
+endif()
+
+set(LEGGED_NMPC_SHARE_DIR "${CMAKE_INSTALL_FULL_DATADIR}/legged_nmpc")
+
+# ---------------------------------------------------------------------------------------------
+# The core: header-first (include/legged_nmpc/...), parsing/config/reference solver in src/.
+file(GLOB_RECURSE LEGGED_NMPC_CORE_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/common/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/model/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/solver/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/ocp/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/mpc/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/control/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/estimation/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/runner/*.cpp)
+add_library(legged_nmpc_core STATIC ${LEGGED_NMPC_CORE_SOURCES})
+add_library(legged_nmpc::core ALIAS legged_nmpc_core)
+set_target_properties(legged_nmpc_core PROPERTIES EXPORT_NAME core OUTPUT_NAME legged_nmpc_core)
+target_include_directories(legged_nmpc_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(legged_nmpc_core SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS}
+  ${SUITESPARSE_INCLUDE_DIR})
+target_link_libraries(legged_nmpc_core
+  PUBLIC Eigen3::Eigen Threads::Threads yaml-cpp
+  PRIVATE ${urdfdom_LIBRARIES} ${SUITESPARSE_LIBRARIES})
+target_compile_definitions(legged_nmpc_core PUBLIC EIGEN_MPL2_ONLY)
+
+# The MuJoCo wrapper lives in its own library so that the core stays MuJoCo-free.
+file(GLOB_RECURSE LEGGED_NMPC_SIM_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/*.cpp)
+set(LEGGED_NMPC_HAVE_SIM OFF)
+if(mujoco_FOUND AND LEGGED_NMPC_SIM_SOURCES)
+  set(LEGGED_NMPC_HAVE_SIM ON)
+  add_library(legged_nmpc_sim STATIC ${LEGGED_NMPC_SIM_SOURCES})
+  add_library(legged_nmpc::sim ALIAS legged_nmpc_sim)
+  set_target_properties(legged_nmpc_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME legged_nmpc_sim)
+  target_link_libraries(legged_nmpc_sim PUBLIC legged_nmpc_core mujoco::mujoco)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Command-line tools: src/apps/<name>.cpp -> legged_nmpc_<name>
+file(GLOB LEGGED_NMPC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/apps/*.cpp)
+set(LEGGED_NMPC_APPS)
+foreach(_src ${LEGGED_NMPC_APP_SOURCES})
+  get_filename_component(_name ${_src} NAME_WE)
+  set(_target legged_nmpc_${_name})
+  add_executable(${_target} ${_src})
+  target_link_libraries(${_target} PRIVATE legged_nmpc_core yaml-cpp)
+  if(LEGGED_NMPC_HAVE_SIM)
+    target_link_libraries(${_target} PRIVATE legged_nmpc_sim)
+  endif()
+  target_compile_definitions(${_target} PRIVATE
+    LEGGED_NMPC_SHARE_DIR="${LEGGED_NMPC_SHARE_DIR}"
+    LEGGED_NMPC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  list(APPEND LEGGED_NMPC_APPS ${_target})
+endforeach()
+
+# ---------------------------------------------------------------------------------------------
+# ROS nodes: nodes/<name>.cpp -> <name> (rosrun legged_nmpc <name>)
+if(LEGGED_NMPC_WITH_ROS)
+  file(GLOB LEGGED_NMPC_NODE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/nodes/*.cpp)
+  foreach(_src ${LEGGED_NMPC_NODE_SOURCES})
+    get_filename_component(_name ${_src} NAME_WE)
+    add_executable(${_name} ${_src})
+    target_include_directories(${_name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+    target_link_libraries(${_name} PRIVATE legged_nmpc_core ${catkin_LIBRARIES})
+    if(LEGGED_NMPC_HAVE_SIM)
+      target_link_libraries(${_name} PRIVATE legged_nmpc_sim)
+    endif()
+    install(TARGETS ${_name} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  endforeach()
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Install + package config (find_package(legged_nmpc) -> legged_nmpc::core [, legged_nmpc::sim])
+install(DIRECTORY include/legged_nmpc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS legged_nmpc_core EXPORT legged_nmpcCoreTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(EXPORT legged_nmpcCoreTargets NAMESPACE legged_nmpc::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/legged_nmpc)
+if(LEGGED_NMPC_HAVE_SIM)
+  install(TARGETS legged_nmpc_sim EXPORT legged_nmpcSimTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT legged_nmpcSimTargets NAMESPACE legged_nmpc::
+    DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/legged_nmpc)
+endif()
+if(LEGGED_NMPC_APPS)
+  install(TARGETS ${LEGGED_NMPC_APPS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+install(DIRECTORY urdf config DESTINATION ${CMAKE_INSTALL_DATADIR}/legged_nmpc)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/launch)
+  install(DIRECTORY launch DESTINATION ${CMAKE_INSTALL_DATADIR}/legged_nmpc)
+endif()
+set(LEGGED_NMPC_SHARE_DIR_REL ${CMAKE_INSTALL_DATADIR}/legged_nmpc)
+configure_package_config_file(cmake/legged_nmpcConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/legged_nmpcConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/legged_nmpc
+  PATH_VARS LEGGED_NMPC_SHARE_DIR_REL)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/legged_nmpcConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/legged_nmpcConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/legged_nmpcConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/legged_nmpc)
+
+# ---------------------------------------------------------------------------------------------
+# Tests: test/<area>/<name>_test.cpp -> one gtest executable each, cases registered with ctest.
+if(LEGGED_NMPC_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(GLOB_RECURSE LEGGED_NMPC_TEST_SOURCES CONFIGURE_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/test/*_test.cpp)
+  list(FILTER LEGGED_NMPC_TEST_SOURCES EXCLUDE REGEX "/test/consumer/")
+  foreach(_src ${LEGGED_NMPC_TEST_SOURCES})
+    get_filename_component(_name ${_src} NAME_WE)
+    get_filename_component(_dir ${_src} DIRECTORY)
+    get_filename_component(_area ${_dir} NAME)
+    set(_target test_${_area}_${_name})
+    add_executable(${_target} ${_src})
+    target_include_directories(${_target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test
+      ${urdfdom_INCLUDE_DIRS} ${SUITESPARSE_INCLUDE_DIR})
+    target_link_libraries(${_target} PRIVATE legged_nmpc_core GTest::gtest_main
+      ${urdfdom_LIBRARIES} yaml-cpp ${SUITESPARSE_LIBRARIES})
+    if(mujoco_FOUND)
+      target_link_libraries(${_target} PRIVATE mujoco::mujoco)
+    endif()
+    if(LEGGED_NMPC_HAVE_SIM)
+      target_link_libraries(${_target} PRIVATE legged_nmpc_sim)
+    endif()
+    target_compile_definitions(${_target} PRIVATE
+      LEGGED_NMPC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+      LEGGED_NMPC_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+    gtest_discover_tests(${_target} TEST_PREFIX "${_area}/" DISCOVERY_MODE PRE_TEST
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} PROPERTIES TIMEOUT 600)
+  endforeach()
+
+  # A downstream project that only does find_package(legged_nmpc): install this build into a
+  # private prefix, configure test/consumer against it, build and run it.
+  add_test(NAME consumer/find_package_and_link
+    COMMAND ${CMAKE_COMMAND}
+      -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+      -DBINARY_DIR=${CMAKE_CURRENT_BINARY_DIR}
+      -DCMAKE_COMMAND=${CMAKE_COMMAND}
+      -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/test/consumer/run_consumer_test.cmake)
+  set_tests_properties(consumer/find_package_and_link PROPERTIES TIMEOUT 600 RUN_SERIAL ON)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Benchmarks: every bench/*.cpp goes into one Google Benchmark binary (scripts/bench.sh).
+if(LEGGED_NMPC_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  file(GLOB LEGGED_NMPC_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+  if(benchmark_FOUND AND LEGGED_NMPC_BENCH_SOURCES)
+    add_executable(legged_nmpc_bench ${LEGGED_NMPC_BENCH_SOURCES})
+    target_include_directories(legged_nmpc_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench
+      ${urdfdom_INCLUDE_DIRS} ${SUITESPARSE_INCLUDE_DIR})
+    target_link_libraries(legged_nmpc_bench PRIVATE legged_nmpc_core benchmark::benchmark_main
+      ${urdfdom_LIBRARIES} yaml-cpp ${SUITESPARSE_LIBRARIES})
+    if(mujoco_FOUND)
+      target_link_libraries(legged_nmpc_bench PRIVATE mujoco::mujoco)
+    endif()
+    if(LEGGED_NMPC_HAVE_SIM)
+      target_link_libraries(legged_nmpc_bench PRIVATE legged_nmpc_sim)
+    endif()
+    target_compile_definitions(legged_nmpc_bench PRIVATE
+      LEGGED_NMPC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  endif()
+endif()
