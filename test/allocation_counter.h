@@ -10,9 +10,12 @@
 ///   solver.solve(...);
 ///   EXPECT_EQ(counter.count(), 0) << "solve() allocated";
 
+#include <stdlib.h>
+
 #include <atomic>
 #include <cstdlib>
 #include <new>
+#include <malloc.h>
 
 namespace legged_nmpc::testing {
 
@@ -41,15 +44,56 @@ class AllocationCounter {
 
 }  // namespace legged_nmpc::testing
 
-// Replacement allocation functions (must not be inline; hence: one TU per executable).
+// Eigen allocates with std::malloc, not operator new, so the C allocation functions are replaced
+// too (an executable's definitions interpose glibc's; glibc keeps its own as __libc_*).
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void __libc_free(void*);
+
+inline void legged_nmpc_count_allocation() {
+  if (legged_nmpc::testing::countingDepth().load(std::memory_order_relaxed) > 0) {
+    legged_nmpc::testing::allocationCount().fetch_add(1, std::memory_order_relaxed);
+  }
+}
+void* malloc(std::size_t size) noexcept {
+  legged_nmpc_count_allocation();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) noexcept {
+  legged_nmpc_count_allocation();
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) noexcept {
+  legged_nmpc_count_allocation();
+  return __libc_realloc(p, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) noexcept {
+  legged_nmpc_count_allocation();
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
+  legged_nmpc_count_allocation();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
+  legged_nmpc_count_allocation();
+  *out = __libc_memalign(alignment, size);
+  return *out == nullptr ? 12 /* ENOMEM */ : 0;
+}
+void free(void* p) noexcept { __libc_free(p); }
+}  // extern "C"
+
+// Replacement allocation functions (must not be inline; hence: one TU per executable). They go
+// through malloc above, which does the counting.
 void* operator new(std::size_t size) {
-  if (legged_nmpc::testing::countingDepth().load() > 0) ++legged_nmpc::testing::allocationCount();
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
 void* operator new[](std::size_t size) { return operator new(size); }
 void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  if (legged_nmpc::testing::countingDepth().load() > 0) ++legged_nmpc::testing::allocationCount();
   return std::malloc(size == 0 ? 1 : size);
 }
 void* operator new[](std::size_t size, const std::nothrow_t& t) noexcept {
