@@ -20,7 +20,8 @@
   Feet: <leg>_FOOT is a massless frame fixed to the shank at the reference's FOOT frame. The
   foot collision sphere (r = 0.03 m) is centred 0.0225 m along the FOOT frame's +z axis (towards
   the knee), i.e. the FOOT frame lies inside the sphere, 0.0075 m above its lowest point when the
-  FOOT z axis is vertical.
+  FOOT z axis is vertical. The FOOT link carries only that sphere (the reference's foot adapter
+  rod is moved to the shank), so a contact on a FOOT link is always a foot-sphere contact.
 
   Visuals and collisions are primitives only (the reference's collision primitives; no meshes).
   Total mass 52.13485 kg = sum over all links of the reference.
@@ -265,6 +266,15 @@
       <origin xyz="0.02 -0.057499 0" rpy="1.5707963268 0 -1.5707963268"/>
       <geometry><box size="0.114998 0.0675 0.04"/></geometry>
     </collision>
+    <visual>
+      <origin xyz="0.01305 -0.08795 -0.168985" rpy="0 0 -1.5707963268"/>
+      <geometry><cylinder radius="0.0175" length="0.282504"/></geometry>
+      <material name="anymal_grey"/>
+    </visual>
+    <collision>
+      <origin xyz="0.01305 -0.08795 -0.168985" rpy="0 0 -1.5707963268"/>
+      <geometry><cylinder radius="0.0175" length="0.282504"/></geometry>
+    </collision>
   </link>
   <joint name="LF_SHANK_LF_FOOT" type="fixed">
     <parent link="LF_SHANK"/>
@@ -273,15 +283,6 @@
   </joint>
   <!-- Contact frame; no inertial (its mass is in LF_SHANK). -->
   <link name="LF_FOOT">
-    <visual>
-      <origin xyz="0 0 0.168985" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0175" length="0.282504"/></geometry>
-      <material name="anymal_grey"/>
-    </visual>
-    <collision>
-      <origin xyz="0 0 0.168985" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0175" length="0.282504"/></geometry>
-    </collision>
     <visual>
       <origin xyz="0 0 0.0225" rpy="0 0 0"/>
       <geometry><sphere radius="0.03"/></geometry>
@@ -401,6 +402,15 @@
       <origin xyz="0.02 0.057499 0" rpy="1.5707963268 0 1.5707963268"/>
       <geometry><box size="0.114998 0.0675 0.04"/></geometry>
     </collision>
+    <visual>
+      <origin xyz="0.01305 0.08795 -0.168985" rpy="0 0 1.5707963268"/>
+      <geometry><cylinder radius="0.0175" length="0.282504"/></geometry>
+      <material name="anymal_grey"/>
+    </visual>
+    <collision>
+      <origin xyz="0.01305 0.08795 -0.168985" rpy="0 0 1.5707963268"/>
+      <geometry><cylinder radius="0.0175" length="0.282504"/></geometry>
+    </collision>
   </link>
   <joint name="RF_SHANK_RF_FOOT" type="fixed">
     <parent link="RF_SHANK"/>
@@ -409,15 +419,6 @@
   </joint>
   <!-- Contact frame; no inertial (its mass is in RF_SHANK). -->
   <link name="RF_FOOT">
-    <visual>
-      <origin xyz="0 0 0.168985" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0175" length="0.282504"/></geometry>
-      <material name="anymal_grey"/>
-    </visual>
-    <collision>
-      <origin xyz="0 0 0.168985" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0175" length="0.282504"/></geometry>
-    </collision>
     <visual>
       <origin xyz="0 0 0.0225" rpy="0 0 0"/>
       <geometry><sphere radius="0.03"/></geometry>
@@ -537,6 +538,15 @@
       <origin xyz="0.02 0.057499 0" rpy="1.5707963268 0 -1.5707963268"/>
       <geometry><box size="0.114998 0.0675 0.04"/></geometry>
     </collision>
+    <visual>
+      <origin xyz="0.01305 0.08795 -0.168985" rpy="0 0 -1.5707963268"/>
+      <geometry><cylinder radius="0.0175" length="0.282504"/></geometry>
+      <material name="anymal_grey"/>
+    </visual>
+    <collision>
+      <origin xyz="0.01305 0.08795 -0.168985" rpy="0 0 -1.5707963268"/>
+      <geometry><cylinder radius="0.0175" length="0.282504"/></geometry>
+    </collision>
   </link>
   <joint name="LH_SHANK_LH_FOOT" type="fixed">
     <parent link="LH_SHANK"/>
@@ -545,15 +555,6 @@
   </joint>
   <!-- Contact frame; no inertial (its mass is in LH_SHANK). -->
   <link name="LH_FOOT">
-    <visual>
-      <origin xyz="0 0 0.168985" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0175" length="0.282504"/></geometry>
-      <material name="anymal_grey"/>
-    </visual>
-    <collision>
-      <origin xyz="0 0 0.168985" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0175" length="0.282504"/></geometry>
-    </collision>
     <visual>
       <origin xyz="0 0 0.0225" rpy="0 0 0"/>
       <geometry><sphere radius="0.03"/></geometry>
@@ -673,6 +674,15 @@
       <origin xyz="0.02 -0.057499 0" rpy="1.5707963268 0 1.5707963268"/>
       <geometry><box size="0.114998 0.0675 0.04"/></geometry>
     </collision>
+    <visual>
+      <origin xyz="0.01305 -0.08795 -0.168985" rpy="0 0 1.5707963268"/>
+      <geometry><cylinder radius="0.0175" length="0.282504"/></geometry>
+      <material name="anymal_grey"/>
+    </visual>
+    <collision>
+      <origin xyz="0.01305 -0.08795 -0.168985" rpy="0 0 1.5707963268"/>
+      <geometry><cylinder radius="0.0175" length="0.282504"/></geometry>
+    </collision>
   </link>
   <joint name="RH_SHANK_RH_FOOT" type="fixed">
     <parent link="RH_SHANK"/>
@@ -681,15 +691,6 @@
   </joint>
   <!-- Contact frame; no inertial (its mass is in RH_SHANK). -->
   <link name="RH_FOOT">
-    <visual>
-      <origin xyz="0 0 0.168985" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0175" length="0.282504"/></geometry>
-      <material name="anymal_grey"/>
-    </visual>
-    <collision>
-      <origin xyz="0 0 0.168985" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.0175" length="0.282504"/></geometry>
-    </collision>
     <visual>
       <origin xyz="0 0 0.0225" rpy="0 0 0"/>
       <geometry><sphere radius="0.03"/></geometry>
