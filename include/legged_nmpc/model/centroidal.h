@@ -1,0 +1,153 @@
+#pragma once
+/// @file centroidal.h
+/// Centre of mass and centroidal momentum (Orin, Goswami & Lee 2013) in our coordinates:
+///   h = [m v_com; L_com] (world axes, angular momentum about the CoM) = A(q) v,
+///   A = [A_b A_j] (6 x 6, 6 x nj), A_b = [[m 1, -m [p_com - p_WB]x], [0, I_com]],
+/// and the inverse used by the centroidal dynamics (DESIGN.md §2, paper eq. for the base
+/// twist): [v_WB; omega_WB] = A_b^-1 (h - A_j v_j).
+
+#include <Eigen/Core>
+#include <type_traits>
+
+#include "legged_nmpc/common/check.h"
+#include "legged_nmpc/model/crba.h"
+#include "legged_nmpc/model/kinematics.h"
+#include "legged_nmpc/model/robot_data.h"
+#include "legged_nmpc/model/robot_model.h"
+
+namespace legged_nmpc {
+
+/// Centre of mass p_WCoM (3) at @p q (nq); also sets data.mass. @return data.com.
+template <typename Scalar, typename ConfigVector>
+const Vector3Tpl<Scalar>& centerOfMass(const RobotModel& model, RobotDataTpl<Scalar>& data,
+                                       const Eigen::MatrixBase<ConfigVector>& q) {
+  forwardKinematics(model, data, q);
+  Vector3Tpl<Scalar> sum = Vector3Tpl<Scalar>::Zero();
+  for (int b = 0; b < model.numBodies(); ++b) {
+    const Inertia& Y = model.bodyInertia(b);
+    sum += Scalar(Y.mass) * data.oMi[b].actPoint(Y.com.template cast<Scalar>());
+  }
+  data.mass = Scalar(model.totalMass());
+  data.com = sum / data.mass;
+  return data.com;
+}
+
+/// Centre of mass (data.com) and its velocity data.vcom (3, world) at @p q (nq), @p v (nv).
+/// @return data.com.
+template <typename Scalar, typename ConfigVector, typename TangentVector>
+const Vector3Tpl<Scalar>& centerOfMass(const RobotModel& model, RobotDataTpl<Scalar>& data,
+                                       const Eigen::MatrixBase<ConfigVector>& q,
+                                       const Eigen::MatrixBase<TangentVector>& v) {
+  forwardKinematics(model, data, q, v);
+  Vector3Tpl<Scalar> sum = Vector3Tpl<Scalar>::Zero(), vsum = Vector3Tpl<Scalar>::Zero();
+  for (int b = 0; b < model.numBodies(); ++b) {
+    const Inertia& Y = model.bodyInertia(b);
+    const Vector3Tpl<Scalar> c = Y.com.template cast<Scalar>();
+    sum += Scalar(Y.mass) * data.oMi[b].actPoint(c);
+    const Vector3Tpl<Scalar> v_c =
+        data.v[b].template head<3>() + data.v[b].template tail<3>().cross(c);
+    vsum += Scalar(Y.mass) * (data.oMi[b].R * v_c);
+  }
+  data.mass = Scalar(model.totalMass());
+  data.com = sum / data.mass;
+  data.vcom = vsum / data.mass;
+  return data.com;
+}
+
+/// Centroidal momentum matrix A(q) (6 x nv) at @p q (nq). Also sets data.mass, data.com
+/// (p_WCoM) and data.I_com (locked inertia about the CoM, world axes). @return data.Ag.
+template <typename Scalar, typename ConfigVector>
+const Eigen::Matrix<Scalar, 6, Eigen::Dynamic>& centroidalMomentumMatrix(
+    const RobotModel& model, RobotDataTpl<Scalar>& data,
+    const Eigen::MatrixBase<ConfigVector>& q) {
+  using Vector3 = Vector3Tpl<Scalar>;
+  using Vector6 = Vector6Tpl<Scalar>;
+  internal::checkConfigurationSize<Scalar>(model, q);
+  internal::forwardKinematicsPlacements(model, data, q);
+  internal::compositeInertias(model, data);
+  const SE3Tpl<Scalar>& oM0 = data.oMi[0];
+  const InertiaTpl<Scalar>& Y0 = data.Ycrb[0];
+  data.mass = Y0.mass;
+  data.com = oM0.actPoint(Y0.com);
+  data.I_com = oM0.R * Y0.I_c * oM0.R.transpose();
+  auto& A = data.Ag;
+  const Vector3 r_BG = data.com - oM0.p;  // base origin -> CoM, world
+  A.template block<3, 3>(0, 0) = Matrix3Tpl<Scalar>::Identity() * data.mass;
+  A.template block<3, 3>(0, 3) = -data.mass * skew(r_BG);
+  A.template block<3, 3>(3, 0).setZero();
+  A.template block<3, 3>(3, 3) = data.I_com;
+  for (int b = 1; b < model.numBodies(); ++b) {
+    // Momentum of b's subtree per unit joint rate, in b's frame, then world axes about the CoM.
+    Vector6 S = Vector6::Zero();
+    S.template tail<3>() = model.jointAxis(b).template cast<Scalar>();
+    const Vector6 F = data.Ycrb[b] * S;
+    const Vector3 f_W = data.oMi[b].R * F.template head<3>();
+    A.template block<3, 1>(0, 5 + b) = f_W;
+    A.template block<3, 1>(3, 5 + b) =
+        data.oMi[b].R * F.template tail<3>() + (data.oMi[b].p - data.com).cross(f_W);
+  }
+  return A;
+}
+
+/// Centroidal momentum h = A(q) v = [m v_com; L_com] (6, world) at @p q (nq), @p v (nv); also
+/// fills data.Ag. @return data.hg.
+template <typename Scalar, typename ConfigVector, typename TangentVector>
+const Vector6Tpl<Scalar>& centroidalMomentum(const RobotModel& model, RobotDataTpl<Scalar>& data,
+                                             const Eigen::MatrixBase<ConfigVector>& q,
+                                             const Eigen::MatrixBase<TangentVector>& v) {
+  internal::checkVelocitySize<Scalar>(model, v);
+  centroidalMomentumMatrix(model, data, q);
+  data.hg.setZero();
+  for (int i = 0; i < model.nv(); ++i) data.hg += data.Ag.col(i) * v(i);
+  return data.hg;
+}
+
+/// A_b = A.leftCols(6) (6x6) of the last centroidalMomentumMatrix call.
+template <typename Scalar>
+Eigen::Block<const Eigen::Matrix<Scalar, 6, Eigen::Dynamic>, 6, 6> baseMomentumMatrix(
+    const RobotDataTpl<Scalar>& data) {
+  return data.Ag.template leftCols<6>();
+}
+
+/// A_j = A.rightCols(nj) (6 x nj) of the last centroidalMomentumMatrix call.
+template <typename Scalar>
+Eigen::Block<const Eigen::Matrix<Scalar, 6, Eigen::Dynamic>, 6, Eigen::Dynamic>
+jointMomentumMatrix(const RobotModel& model, const RobotDataTpl<Scalar>& data) {
+  return data.Ag.rightCols(model.nj());
+}
+
+/// [v_WB; omega_WB] = A_b^-1 (h - A_j v_j) (6) from the last centroidalMomentumMatrix call,
+/// for momentum @p h (6, [m v_com; L_com], world) and joint velocities @p v_j (nj). Uses the
+/// block structure of A_b: omega = I_com^-1 (h_ang - ...), v = h_lin'/m + r_BG x omega.
+template <typename Scalar, typename MomentumVector, typename JointVector>
+Vector6Tpl<Scalar> computeBaseTwistFromMomentum(const RobotModel& model,
+                                                const RobotDataTpl<Scalar>& data,
+                                                const Eigen::MatrixBase<MomentumVector>& h,
+                                                const Eigen::MatrixBase<JointVector>& v_j) {
+  static_assert(std::is_same_v<typename MomentumVector::Scalar, Scalar> &&
+                    std::is_same_v<typename JointVector::Scalar, Scalar>,
+                "h and v_j must have the scalar type of the RobotDataTpl");
+  checkSize("h", h.size(), 6, "h = [m v_com (3); L_com (3)], world");
+  checkSize("v_j", v_j.size(), model.nj(), "joint velocities in leg order (nj)");
+  Vector6Tpl<Scalar> rhs = h;
+  for (int j = 0; j < model.nj(); ++j) rhs -= data.Ag.col(6 + j) * v_j(j);
+  const Vector3Tpl<Scalar> r_BG = data.com - data.oMi[0].p;
+  Vector6Tpl<Scalar> twist;
+  // I_com is symmetric positive definite (3x3): closed-form inverse, AD friendly.
+  const Vector3Tpl<Scalar> omega = data.I_com.inverse() * rhs.template tail<3>();
+  twist.template head<3>() = rhs.template head<3>() / data.mass + r_BG.cross(omega);
+  twist.template tail<3>() = omega;
+  return twist;
+}
+
+/// centroidalMomentumMatrix(q) followed by computeBaseTwistFromMomentum(h, v_j) (6).
+template <typename Scalar, typename ConfigVector, typename MomentumVector, typename JointVector>
+Vector6Tpl<Scalar> baseTwistFromMomentum(const RobotModel& model, RobotDataTpl<Scalar>& data,
+                                         const Eigen::MatrixBase<ConfigVector>& q,
+                                         const Eigen::MatrixBase<MomentumVector>& h,
+                                         const Eigen::MatrixBase<JointVector>& v_j) {
+  centroidalMomentumMatrix(model, data, q);
+  return computeBaseTwistFromMomentum(model, data, h, v_j);
+}
+
+}  // namespace legged_nmpc

@@ -1,0 +1,177 @@
+#pragma once
+/// @file kinematics.h
+/// Forward kinematics, foot positions and foot Jacobians of a RobotModel.
+///
+/// q = [p_WB (3), theta_WB ZYX (3), q_j (nj)], v = [v_WB (3, world), omega_WB (3, world),
+/// v_j (nj)] (DESIGN.md §2). Internally each body's twist is kept in its own frame
+/// (Featherstone); the base's body twist is [R_WB^T v_WB; R_WB^T omega_WB].
+
+#include <Eigen/Core>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "legged_nmpc/common/check.h"
+#include "legged_nmpc/model/euler_zyx.h"
+#include "legged_nmpc/model/robot_data.h"
+#include "legged_nmpc/model/robot_model.h"
+#include "legged_nmpc/model/spatial.h"
+
+namespace legged_nmpc {
+
+namespace internal {
+
+template <typename Scalar, typename Derived>
+void checkConfigurationSize(const RobotModel& model, const Eigen::MatrixBase<Derived>& q) {
+  static_assert(std::is_same_v<typename Derived::Scalar, Scalar>,
+                "q must have the scalar type of the RobotDataTpl");
+  checkSize("q", q.size(), model.nq(),
+            "q = [p_WB (3), theta_WB ZYX yaw-pitch-roll (3), q_j (nj, leg order)] (nq)");
+}
+
+template <typename Scalar, typename Derived>
+void checkVelocitySize(const RobotModel& model, const Eigen::MatrixBase<Derived>& v,
+                       const char* what = "v") {
+  static_assert(std::is_same_v<typename Derived::Scalar, Scalar>,
+                "v must have the scalar type of the RobotDataTpl");
+  checkSize(what, v.size(), model.nv(),
+            "v = [v_WB (3, world), omega_WB (3, world), v_j (nj, leg order)] (nv)");
+}
+
+/// The base body twist [R^T v_WB; R^T omega_WB] (own frame) from the first 6 entries of v.
+template <typename Scalar, typename Derived>
+Vector6Tpl<Scalar> baseBodyTwist(const Matrix3Tpl<Scalar>& R_WB,
+                                 const Eigen::MatrixBase<Derived>& v) {
+  Vector6Tpl<Scalar> nu;
+  nu.template head<3>() = R_WB.transpose() * v.template head<3>();
+  nu.template tail<3>() = R_WB.transpose() * v.template segment<3>(3);
+  return nu;
+}
+
+/// Placements only (no size check).
+template <typename Scalar, typename Derived>
+void forwardKinematicsPlacements(const RobotModel& model, RobotDataTpl<Scalar>& data,
+                                 const Eigen::MatrixBase<Derived>& q) {
+  const Vector3Tpl<Scalar> theta = q.template segment<3>(3);
+  data.liMi[0] = SE3Tpl<Scalar>(rotationMatrixZyx<Scalar>(theta), q.template head<3>());
+  data.oMi[0] = data.liMi[0];
+  for (int b = 1; b < model.numBodies(); ++b) {
+    const SE3& X = model.jointPlacement(b);
+    SE3Tpl<Scalar>& liMi = data.liMi[b];
+    liMi.R = X.R.template cast<Scalar>() * axisRotation<Scalar>(model.jointAxis(b), q(5 + b));
+    liMi.p = X.p.template cast<Scalar>();
+    data.oMi[b] = data.oMi[model.parent(b)] * liMi;
+  }
+}
+
+}  // namespace internal
+
+/// Body placements in world for configuration @p q (nq): fills data.liMi and data.oMi.
+/// @return data.oMi (numBodies placements R_WB_i, p_WB_i).
+template <typename Scalar, typename ConfigVector>
+const std::vector<SE3Tpl<Scalar>>& forwardKinematics(const RobotModel& model,
+                                                     RobotDataTpl<Scalar>& data,
+                                                     const Eigen::MatrixBase<ConfigVector>& q) {
+  internal::checkConfigurationSize<Scalar>(model, q);
+  internal::forwardKinematicsPlacements(model, data, q);
+  return data.oMi;
+}
+
+/// Placements and body twists (data.v, each in its own frame) for @p q (nq) and @p v (nv).
+template <typename Scalar, typename ConfigVector, typename TangentVector>
+const std::vector<SE3Tpl<Scalar>>& forwardKinematics(const RobotModel& model,
+                                                     RobotDataTpl<Scalar>& data,
+                                                     const Eigen::MatrixBase<ConfigVector>& q,
+                                                     const Eigen::MatrixBase<TangentVector>& v) {
+  internal::checkConfigurationSize<Scalar>(model, q);
+  internal::checkVelocitySize<Scalar>(model, v);
+  internal::forwardKinematicsPlacements(model, data, q);
+  data.v[0] = internal::baseBodyTwist(data.oMi[0].R, v);
+  for (int b = 1; b < model.numBodies(); ++b) {
+    data.v[b] = data.liMi[b].actInvMotion(data.v[model.parent(b)]);
+    data.v[b].template tail<3>() += model.jointAxis(b).template cast<Scalar>() * v(5 + b);
+  }
+  return data.oMi;
+}
+
+/// Placement in world of frame @p frame_id (after forwardKinematics).
+template <typename Scalar>
+SE3Tpl<Scalar> framePlacement(const RobotModel& model, const RobotDataTpl<Scalar>& data,
+                              int frame_id) {
+  return data.oMi[model.frameBody(frame_id)] *
+         model.framePlacement(frame_id).template cast<Scalar>();
+}
+
+/// Position in world of frame @p frame_id (3; after forwardKinematics).
+template <typename Scalar>
+Vector3Tpl<Scalar> framePosition(const RobotModel& model, const RobotDataTpl<Scalar>& data,
+                                 int frame_id) {
+  const SE3Tpl<Scalar>& oMb = data.oMi[model.frameBody(frame_id)];
+  return oMb.actPoint(model.framePlacement(frame_id).p.template cast<Scalar>());
+}
+
+/// Position in world of the frame called @p frame_name (3; after forwardKinematics). Throws
+/// std::invalid_argument naming the frame if the model has none of that name.
+template <typename Scalar>
+Vector3Tpl<Scalar> framePosition(const RobotModel& model, const RobotDataTpl<Scalar>& data,
+                                 const std::string& frame_name) {
+  return framePosition(model, data, model.frameId(frame_name));
+}
+
+/// Foot positions p_WF (numLegs x 3, leg order) from the placements of the last
+/// forwardKinematics call. @return data.p_WF.
+template <typename Scalar>
+const std::vector<Vector3Tpl<Scalar>>& footPositions(const RobotModel& model,
+                                                     RobotDataTpl<Scalar>& data) {
+  for (int leg = 0; leg < model.numLegs(); ++leg) {
+    data.p_WF[leg] = data.oMi[model.footBody(leg)].actPoint(
+        model.footPlacement(leg).p.template cast<Scalar>());
+  }
+  return data.p_WF;
+}
+
+/// Foot Jacobians from the placements of the last forwardKinematics call: data.J_WF[leg]
+/// (6 x nv, rows [v_F; w_F], world, in our v coordinates), data.J_leg[leg] (3x3) and
+/// data.p_WF. Columns of joints outside the leg's chain stay zero.
+template <typename Scalar>
+const std::vector<Eigen::Matrix<Scalar, 6, Eigen::Dynamic>>& computeFootJacobians(
+    const RobotModel& model, RobotDataTpl<Scalar>& data) {
+  footPositions(model, data);
+  const Vector3Tpl<Scalar>& p_WB = data.oMi[0].p;
+  for (int leg = 0; leg < model.numLegs(); ++leg) {
+    auto& J = data.J_WF[leg];
+    const Vector3Tpl<Scalar>& p_WF = data.p_WF[leg];
+    // Base columns: v_F = v_WB + omega x (p_WF - p_WB), w_F = omega.
+    J.template block<3, 3>(0, 0).setIdentity();
+    J.template block<3, 3>(0, 3) = -skew(p_WF - p_WB);
+    J.template block<3, 3>(3, 0).setZero();
+    J.template block<3, 3>(3, 3).setIdentity();
+    for (int b = model.footBody(leg); b > 0; b = model.parent(b)) {
+      const Vector3Tpl<Scalar> axis_W =
+          data.oMi[b].R * model.jointAxis(b).template cast<Scalar>();
+      J.template block<3, 1>(0, 5 + b) = axis_W.cross(p_WF - data.oMi[b].p);
+      J.template block<3, 1>(3, 5 + b) = axis_W;
+    }
+    data.J_leg[leg] = J.template block<3, kJointsPerLeg>(0, 6 + RobotModel::legJoint(leg, 0));
+  }
+  return data.J_WF;
+}
+
+/// forwardKinematics(q) followed by computeFootJacobians. @return data.J_WF (numLegs x 6 x nv).
+template <typename Scalar, typename ConfigVector>
+const std::vector<Eigen::Matrix<Scalar, 6, Eigen::Dynamic>>& footJacobians(
+    const RobotModel& model, RobotDataTpl<Scalar>& data,
+    const Eigen::MatrixBase<ConfigVector>& q) {
+  forwardKinematics(model, data, q);
+  return computeFootJacobians(model, data);
+}
+
+/// The translational foot Jacobian of @p leg with respect to that leg's joint velocities
+/// (3x3: d v_F / d (v_HAA, v_HFE, v_KFE), world), from the last computeFootJacobians /
+/// footJacobians call. Used for tau_leg = -J_leg^T f.
+template <typename Scalar>
+const Matrix3Tpl<Scalar>& legJacobian(const RobotDataTpl<Scalar>& data, int leg) {
+  return data.J_leg[leg];
+}
+
+}  // namespace legged_nmpc
