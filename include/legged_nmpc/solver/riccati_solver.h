@@ -1,0 +1,339 @@
+#pragma once
+/// @file riccati_solver.h
+/// Structured LQ solver: equality projection (constraint_projection.h) + Riccati recursion on the
+/// projected, unconstrained problem + back-substitution (paper §4.1.5, replacing HPIPM §4.1.6).
+///
+/// Backward pass, per stage k = N-1..0, on the projected stage (BA = [B~ A~], H, h):
+///     W   = H + BA^T P_{k+1} BA                  ((m + nx) x (m + nx), lower triangle)
+///     w   = h + BA^T (P_{k+1} b~ + p_{k+1})
+///     W_uu = L L^T                                (Cholesky of the input Hessian, m x m)
+///     Z^T = W_xu L^-T,  z = L^-1 w_u
+///     K~  = -L^-T Z,  k~ = -L^-T z                 (du~ = K~ dx + k~)
+///     P_k = W_xx - Z^T Z,  p_k = w_x - Z^T z
+///     c_k = c_{k+1} + c~_k + 1/2 b~^T P_{k+1} b~ + p_{k+1}^T b~ - 1/2 z^T z
+/// Forward pass: dx_0 = dx0, du~_k = K~ dx_k + k~, dx_{k+1} = A~ dx_k + B~ du~_k + b~.
+/// Back-substitution: du_k = Qu [Khat dx_k + khat; du~_k], gains in the original input space
+/// K_k = Qu [Khat; K~] = P K~ + K_proj, lambda_k = P_k dx_k + p_k, and the equality multipliers
+/// from stationarity in du, D_k^T nu_k = -(R du + S dx + r + B^T lambda_{k+1}), solved in the
+/// least-squares sense with the QR of D_k^T: nu_k = -R^-1 Q1^T (...).
+///
+/// Regularization: if W_uu is not positive definite (Cholesky fails), rho I is added with
+/// rho = regularization_initial * max(1, max diag W_uu), multiplied by regularization_growth
+/// until the Cholesky succeeds or rho exceeds regularization_max * max(1, max diag W_uu)
+/// (then kNotPositiveDefinite). A regularized solve returns kRegularized and counts the stages
+/// in RiccatiInfo; its step solves the convexified QP, not the original one.
+///
+/// Lifecycle: RiccatiSolver(dims) allocates; solve() allocates nothing.
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "legged_nmpc/solver/constraint_projection.h"
+#include "legged_nmpc/solver/lq_problem.h"
+#include "legged_nmpc/solver/lq_solution.h"
+#include "legged_nmpc/solver/qp_status.h"
+
+namespace legged_nmpc {
+
+/// Numerical settings of RiccatiSolver (aggregate; defaults suit the locomotion problem).
+struct RiccatiSettings {
+  /// D_k is rank deficient if min |R_ii| <= rank_tolerance * max |R_ii| in the QR of D_k^T.
+  double rank_tolerance = ConstraintProjection::kDefaultRankTolerance;
+  /// First shift rho, relative to max(1, max diag of the input Hessian).
+  double regularization_initial = 1e-9;
+  /// Factor by which rho grows after each failed Cholesky.
+  double regularization_growth = 100.0;
+  /// Largest relative rho tried before giving up with kNotPositiveDefinite.
+  double regularization_max = 1e6;
+};
+
+/// Diagnostics of the last solve.
+struct RiccatiInfo {
+  QpStatus status = QpStatus::kSuccess;  ///< Status of the last solve / phase.
+  int failed_stage = -1;                 ///< Stage that caused a failure status, else -1.
+  int num_regularized_stages = 0;        ///< Stages whose input Hessian needed rho > 0.
+  double max_regularization = 0.0;       ///< Largest absolute rho used.
+};
+
+/// Riccati-recursion solver with equality projection for LqProblem.
+class RiccatiSolver {
+ public:
+  /// Allocates every buffer for problems of dimensions @p dims (throws on invalid dims).
+  explicit RiccatiSolver(const LqDimensions& dims, const RiccatiSettings& settings = {})
+      : dims_((dims.validate(), dims)),
+        settings_(settings),
+        projection_(dims, settings.rank_tolerance) {
+    for (int k = 0; k < dims.horizon(); ++k) {
+      const int nx = dims.nx[k], nx_next = dims.nx[k + 1], nu = dims.nu[k];
+      Workspace ws;
+      ws.PBA.setZero(nx_next, nu + nx);
+      ws.W.setZero(nu + nx, nu + nx);
+      ws.w.setZero(nu + nx);
+      ws.L.setZero(nu, nu);
+      ws.KK.setZero(nu, nx);
+      ws.kk.setZero(nu);
+      ws.ux.setZero(nu + nx);
+      ws.Pb.setZero(nx_next);
+      ws.vec.setZero(nu + std::max(nx, nx_next));
+      workspace_.push_back(std::move(ws));
+    }
+  }
+
+  /// Solves @p problem into @p solution (all phases). Returns kSuccess or kRegularized with a
+  /// solution; otherwise the solution is zeroed and info() names the failing stage.
+  QpStatus solve(const LqProblem& problem, LqSolution* solution) {
+    QpStatus s = projectConstraints(problem);
+    if (s == QpStatus::kSuccess) s = riccatiRecursion(problem, solution);
+    if (hasSolution(s)) {
+      const QpStatus regularized = s;
+      s = recoverSolution(problem, solution);
+      if (s == QpStatus::kSuccess) s = regularized;
+    }
+    info_.status = s;
+    if (!hasSolution(s) && solution != nullptr) solution->setZero();
+    return s;
+  }
+
+  /// Phase 1: checks dimensions and projects the equalities of every stage.
+  QpStatus projectConstraints(const LqProblem& problem) {
+    info_ = RiccatiInfo{};
+    if (!dimensionsMatch(problem)) return fail(QpStatus::kInvalidDimensions, -1);
+    const QpStatus s = projection_.project(problem);
+    if (s != QpStatus::kSuccess) return fail(s, projection_.failedStage());
+    return QpStatus::kSuccess;
+  }
+
+  /// Phase 2 (after projectConstraints): backward and forward Riccati passes on the projected
+  /// problem. Writes solution->P, p, value_constant and dx.
+  QpStatus riccatiRecursion(const LqProblem& problem, LqSolution* solution) {
+    if (solution == nullptr || solution->dimensions() != dims_) {
+      return fail(QpStatus::kInvalidDimensions, -1);
+    }
+    info_.num_regularized_stages = 0;
+    info_.max_regularization = 0.0;
+    const int n_stages = dims_.horizon();
+    const LqTerminal& terminal = problem.terminal();
+    if (!terminal.Q.allFinite() || !terminal.q.allFinite() || !problem.dx0().allFinite()) {
+      return fail(QpStatus::kNumericalFailure, n_stages);
+    }
+    LqSolution& sol = *solution;
+    sol.P[n_stages].triangularView<Eigen::Lower>() = terminal.Q;
+    symmetrizeFromLower(sol.P[n_stages]);
+    sol.p[n_stages] = terminal.q;
+    sol.value_constant[n_stages] = 0.0;
+
+    for (int k = n_stages - 1; k >= 0; --k) {
+      const QpStatus s = backwardStep(k, sol);
+      if (s != QpStatus::kSuccess) return fail(s, k);
+    }
+
+    sol.dx[0] = problem.dx0();
+    for (int k = 0; k < n_stages; ++k) {
+      const ProjectedStage& ps = projection_.projected(k);
+      Workspace& ws = workspace_[static_cast<std::size_t>(k)];
+      const int m = ps.m, nx = ps.nx;
+      auto ux = ws.ux.head(m + nx);
+      ux.tail(nx) = sol.dx[k];
+      ux.head(m) = ws.kk.tail(m);
+      ux.head(m).noalias() += ws.KK.bottomRows(m) * sol.dx[k];
+      sol.dx[k + 1] = ps.b;
+      sol.dx[k + 1].noalias() += ps.BA.leftCols(m + nx) * ux;
+    }
+    if (!sol.dx[n_stages].allFinite() || !sol.P[0].allFinite() || !sol.p[0].allFinite()) {
+      return fail(QpStatus::kNumericalFailure, 0);
+    }
+    return info_.num_regularized_stages > 0 ? QpStatus::kRegularized : QpStatus::kSuccess;
+  }
+
+  /// Phase 3 (after riccatiRecursion): inputs, gains and feedforward in the original input
+  /// space, costates and equality multipliers.
+  QpStatus recoverSolution(const LqProblem& problem, LqSolution* solution) {
+    LqSolution& sol = *solution;
+    const int n_stages = dims_.horizon();
+    for (int k = 0; k <= n_stages; ++k) {
+      sol.lambda[k] = sol.p[k];
+      sol.lambda[k].noalias() += sol.P[k] * sol.dx[k];
+    }
+    for (int k = 0; k < n_stages; ++k) {
+      const ProjectedStage& ps = projection_.projected(k);
+      const LqStage& stage = problem.stage(k);
+      Workspace& ws = workspace_[static_cast<std::size_t>(k)];
+      const int nc = ps.nc, m = ps.m, nu = ps.nu;
+      sol.nc[k] = nc;
+      auto u_rot = ws.ux.head(nu);  // [v1; du~] in rotated coordinates
+      u_rot.tail(m) = ws.kk.tail(m);
+      u_rot.tail(m).noalias() += ws.KK.bottomRows(m) * sol.dx[k];
+      if (nc == 0) {
+        sol.du[k] = u_rot;
+        sol.K[k] = ws.KK;
+        sol.k_ff[k] = ws.kk;
+        sol.nu[k].setZero();
+        continue;
+      }
+      ws.KK.topRows(nc) = ps.Khat.topRows(nc);
+      ws.kk.head(nc) = ps.khat.head(nc);
+      u_rot.head(nc) = ps.khat.head(nc);
+      u_rot.head(nc).noalias() += ps.Khat.topRows(nc) * sol.dx[k];
+      sol.du[k].noalias() = ps.Qu * u_rot;
+      sol.K[k].noalias() = ps.Qu * ws.KK;
+      sol.k_ff[k].noalias() = ps.Qu * ws.kk;
+
+      // nu = -R^-1 Q1^T (R du + S dx + r + B^T lambda_{k+1}).
+      auto g = ws.vec.head(nu);
+      g = stage.r;
+      g.noalias() += stage.R * sol.du[k];
+      g.noalias() += stage.S * sol.dx[k];
+      g.noalias() += stage.B.transpose() * sol.lambda[k + 1];
+      auto nu_k = sol.nu[k].head(nc);
+      nu_k.noalias() = -ps.Qu.leftCols(nc).transpose() * g;
+      ps.qr.topLeftCorner(nc, nc).triangularView<Eigen::Upper>().solveInPlace(nu_k);
+      sol.nu[k].tail(sol.nu[k].size() - nc).setZero();
+    }
+    for (int k = 0; k < n_stages; ++k) {
+      if (!sol.du[k].allFinite() || !sol.nu[k].allFinite() || !sol.lambda[k].allFinite()) {
+        return fail(QpStatus::kNumericalFailure, k);
+      }
+    }
+    return QpStatus::kSuccess;
+  }
+
+  /// Diagnostics of the last solve (or phase).
+  const RiccatiInfo& info() const { return info_; }
+  /// The equality projection (projected stages of the last solve).
+  const ConstraintProjection& projection() const { return projection_; }
+  /// Dimensions the solver was allocated for.
+  const LqDimensions& dimensions() const { return dims_; }
+  /// Settings in use.
+  const RiccatiSettings& settings() const { return settings_; }
+
+ private:
+  struct Workspace {
+    Eigen::MatrixXd PBA;  // nx_next x (nu + nx): P_{k+1} [B~ A~]
+    Eigen::MatrixXd W;    // (nu + nx)^2, lower: H + BA^T P BA; Cholesky in W_uu; Z^T in W_xu
+    Eigen::VectorXd w;    // nu + nx
+    Eigen::MatrixXd L;    // nu x nu: copy of W_uu for regularization retries
+    Eigen::MatrixXd KK;   // nu x nx: [Khat; K~] (rotated input coordinates)
+    Eigen::VectorXd kk;   // nu: [khat; k~]
+    Eigen::VectorXd ux;   // nu + nx
+    Eigen::VectorXd Pb;   // nx_next
+    Eigen::VectorXd vec;  // nu + max(nx, nx_next)
+  };
+
+  QpStatus backwardStep(int k, LqSolution& sol) {
+    const ProjectedStage& ps = projection_.projected(k);
+    Workspace& ws = workspace_[static_cast<std::size_t>(k)];
+    const int m = ps.m, nx = ps.nx, d = m + ps.nx;
+    const Eigen::MatrixXd& P_next = sol.P[k + 1];
+    const Eigen::VectorXd& p_next = sol.p[k + 1];
+    const auto BA = ps.BA.leftCols(d);
+
+    auto PBA = ws.PBA.leftCols(d);
+    PBA.noalias() = P_next * BA;
+    auto W = ws.W.topLeftCorner(d, d);
+    W.triangularView<Eigen::Lower>() = ps.H.topLeftCorner(d, d);
+    W.triangularView<Eigen::Lower>() += BA.transpose() * PBA;
+    ws.Pb = p_next;
+    ws.Pb.noalias() += P_next * ps.b;
+    auto w = ws.w.head(d);
+    w = ps.h.head(d);
+    w.noalias() += BA.transpose() * ws.Pb;
+    double c = sol.value_constant[k + 1] + ps.c + ps.b.dot(p_next) +
+               0.5 * ps.b.dot(ws.Pb - p_next);
+
+    Eigen::MatrixXd& P = sol.P[k];
+    auto p = sol.p[k].head(nx);
+    if (m > 0) {
+      auto Wuu = W.topLeftCorner(m, m);
+      const QpStatus s = factorInputHessian(Wuu, ws.L.topLeftCorner(m, m));
+      if (s != QpStatus::kSuccess) return s;
+      const auto L = Wuu.triangularView<Eigen::Lower>();
+      auto Zt = W.block(m, 0, nx, m);  // W_xu = G^T  ->  Z^T = G^T L^-T
+      L.transpose().solveInPlace<Eigen::OnTheRight>(Zt);
+      auto z = w.head(m);
+      L.solveInPlace(z);
+      // K~ = -L^-T Z, k~ = -L^-T z.
+      auto Kt = ws.KK.bottomRows(m);
+      Kt = -Zt.transpose();
+      L.transpose().solveInPlace(Kt);
+      auto kt = ws.kk.tail(m);
+      kt = -z;
+      L.transpose().solveInPlace(kt);
+      P.triangularView<Eigen::Lower>() = W.bottomRightCorner(nx, nx);
+      P.selfadjointView<Eigen::Lower>().rankUpdate(Zt, -1.0);
+      p = w.tail(nx);
+      p.noalias() -= Zt * z;
+      c -= 0.5 * z.squaredNorm();
+    } else {
+      P.triangularView<Eigen::Lower>() = W;
+      p = w;
+    }
+    symmetrizeFromLower(P);
+    sol.value_constant[k] = c;
+    return QpStatus::kSuccess;
+  }
+
+  // Cholesky of W_uu in place (lower); on failure retries on W_uu + rho I (see file comment).
+  template <typename Block, typename Scratch>
+  QpStatus factorInputHessian(Block Wuu, Scratch backup) {
+    backup.template triangularView<Eigen::Lower>() = Wuu;
+    {
+      Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(Wuu);
+      if (llt.info() == Eigen::Success) return QpStatus::kSuccess;
+    }
+    const double scale = std::max(1.0, backup.diagonal().cwiseAbs().maxCoeff());
+    if (!std::isfinite(scale)) return QpStatus::kNumericalFailure;
+    for (double rho = settings_.regularization_initial * scale;
+         rho <= settings_.regularization_max * scale; rho *= settings_.regularization_growth) {
+      Wuu.template triangularView<Eigen::Lower>() = backup;
+      Wuu.diagonal().array() += rho;
+      Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(Wuu);
+      if (llt.info() == Eigen::Success) {
+        ++info_.num_regularized_stages;
+        info_.max_regularization = std::max(info_.max_regularization, rho);
+        return QpStatus::kSuccess;
+      }
+    }
+    return QpStatus::kNotPositiveDefinite;
+  }
+
+  static void symmetrizeFromLower(Eigen::MatrixXd& P) {
+    const Eigen::Index n = P.rows();
+    for (Eigen::Index j = 1; j < n; ++j) {
+      P.col(j).head(j) = P.row(j).head(j).transpose();
+    }
+  }
+
+  bool dimensionsMatch(const LqProblem& problem) const {
+    if (problem.dimensions() != dims_) return false;
+    for (int k = 0; k < dims_.horizon(); ++k) {
+      const LqStage& s = problem.stage(k);
+      const int nx = dims_.nx[k], nx1 = dims_.nx[k + 1], nu = dims_.nu[k];
+      if (s.A.rows() != nx1 || s.A.cols() != nx || s.B.rows() != nx1 || s.B.cols() != nu ||
+          s.b.size() != nx1 || s.Q.rows() != nx || s.Q.cols() != nx || s.S.rows() != nu ||
+          s.S.cols() != nx || s.R.rows() != nu || s.R.cols() != nu || s.q.size() != nx ||
+          s.r.size() != nu) {
+        return false;
+      }
+    }
+    const int nxn = dims_.nx.back();
+    return problem.terminal().Q.rows() == nxn && problem.terminal().Q.cols() == nxn &&
+           problem.terminal().q.size() == nxn && problem.dx0().size() == dims_.nx.front();
+  }
+
+  QpStatus fail(QpStatus s, int stage) {
+    info_.status = s;
+    info_.failed_stage = stage;
+    return s;
+  }
+
+  LqDimensions dims_;
+  RiccatiSettings settings_;
+  ConstraintProjection projection_;
+  std::vector<Workspace> workspace_;
+  RiccatiInfo info_;
+};
+
+}  // namespace legged_nmpc
