@@ -142,6 +142,47 @@ def quat_to_matrix(q):
     ]
 
 
+def symmetric_eigen(a):
+    """Eigen-decomposition a = V diag(w) V^T of a symmetric 3x3 matrix by cyclic Jacobi
+    rotations, iterated to machine precision; V is a proper rotation (det +1)."""
+    a = [row[:] for row in a]
+    v = identity()
+    for _ in range(100):
+        off = abs(a[0][1]) + abs(a[0][2]) + abs(a[1][2])
+        if off <= 1e-300 or off < 1e-18 * (abs(a[0][0]) + abs(a[1][1]) + abs(a[2][2])):
+            break
+        for p, q in ((0, 1), (0, 2), (1, 2)):
+            if a[p][q] == 0.0:
+                continue
+            theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q])
+            t = math.copysign(1.0, theta) / (abs(theta) + math.sqrt(theta * theta + 1.0))
+            c = 1.0 / math.sqrt(t * t + 1.0)
+            s = t * c
+            j = identity()
+            j[p][p], j[q][q], j[p][q], j[q][p] = c, c, s, -s
+            a = mat_mul(transpose(j), mat_mul(a, j))
+            v = mat_mul(v, j)
+    w = [a[0][0], a[1][1], a[2][2]]
+    det = (v[0][0] * (v[1][1] * v[2][2] - v[1][2] * v[2][1])
+           - v[0][1] * (v[1][0] * v[2][2] - v[1][2] * v[2][0])
+           + v[0][2] * (v[1][0] * v[2][1] - v[1][1] * v[2][0]))
+    if det < 0.0:
+        for i in range(3):
+            v[i][2] = -v[i][2]
+    return w, v
+
+
+def principal_inertia(inertia):
+    """(diagonal inertia, quaternion w x y z of the principal axes) with
+    inertia = R(quat) diag R(quat)^T to rounding.  MuJoCo 2.2's own eigen-solver (used for
+    fullinertia) stops at about 1e-6 relative error, so the MJCF carries these instead."""
+    w, v = symmetric_eigen(inertia)
+    quat = matrix_to_quat(v)
+    r = quat_to_matrix(quat)
+    rebuilt = mat_mul(r, mat_mul([[w[0], 0, 0], [0, w[1], 0], [0, 0, w[2]]], transpose(r)))
+    return w, quat, max_abs_diff(rebuilt, inertia)
+
+
 def max_abs_diff(a, b):
     return max(abs(a[i][j] - b[i][j]) for i in range(3) for j in range(3))
 
@@ -190,7 +231,8 @@ class Inertial:
     def transformed(self, T_PF):
         """Express in frame P, given the pose of F in P."""
         R = T_PF.R
-        return Inertial(self.mass, T_PF.apply(self.com), mat_mul(R, mat_mul(self.inertia, transpose(R))))
+        return Inertial(self.mass, T_PF.apply(self.com),
+                        mat_mul(R, mat_mul(self.inertia, transpose(R))))
 
 
 def parse_inertial(link):
@@ -215,7 +257,8 @@ def combine(parts):
     for p in parts:
         d = sub(p.com, com)
         dd = sum(x * x for x in d)
-        shift = [[p.mass * ((dd if i == j else 0.0) - d[i] * d[j]) for j in range(3)] for i in range(3)]
+        shift = [[p.mass * ((dd if i == j else 0.0) - d[i] * d[j]) for j in range(3)]
+                 for i in range(3)]
         inertia = mat_add(inertia, mat_add(p.inertia, shift))
     return Inertial(mass, com, inertia)
 
@@ -319,7 +362,8 @@ def fk_lumped(joints, foot_frames, q):
     for leg in LEGS:
         for jn in JOINTS:
             j = joints["%s_%s" % (leg, jn)]
-            poses[j["child"]] = poses[j["parent"]] * j["origin"] * Transform(axis_angle(j["axis"], q["%s_%s" % (leg, jn)]))
+            rotation = Transform(axis_angle(j["axis"], q["%s_%s" % (leg, jn)]))
+            poses[j["child"]] = poses[j["parent"]] * j["origin"] * rotation
         poses[leg + "_FOOT"] = poses[leg + "_SHANK"] * foot_frames[leg]
     return poses
 
@@ -341,10 +385,12 @@ def main():
     robot = Robot(path)
     bodies, joints = lump(robot)
 
-    all_mass = sum(parse_inertial(l).mass for l in robot.links.values() if parse_inertial(l) is not None)
+    inertials = [parse_inertial(l) for l in robot.links.values()]
+    all_mass = sum(i.mass for i in inertials if i is not None)
     lumped_mass = sum(b["inertial"].mass for b in bodies.values())
     print("# reference: %s" % path)
-    print("# links in reference: %d, movable links after lumping: %d" % (len(robot.links), len(bodies)))
+    print("# links in reference: %d, movable links after lumping: %d"
+          % (len(robot.links), len(bodies)))
     print("# total mass, sum over all reference links: %s kg" % g(all_mass))
     print("# total mass, sum over lumped links:        %s kg" % g(lumped_mass))
     assert abs(all_mass - lumped_mass) < 1e-12
@@ -356,16 +402,20 @@ def main():
     for name in order:
         b = bodies[name]
         I = b["inertial"].inertia
-        print("\n# %s  <- %s" % (name, ", ".join(m for m in b["members"] if m != name) or "(nothing)"))
+        lumped = ", ".join(m for m in b["members"] if m != name) or "(nothing)"
+        print("\n# %s  <- %s" % (name, lumped))
         print("mass %s" % g(b["inertial"].mass))
         print("com  %s" % gs(b["inertial"].com))
         print("urdf <inertial><origin xyz=\"%s\" rpy=\"0 0 0\"/><mass value=\"%s\"/>"
-              "<inertia ixx=\"%s\" ixy=\"%s\" ixz=\"%s\" iyy=\"%s\" iyz=\"%s\" izz=\"%s\"/></inertial>"
+              "<inertia ixx=\"%s\" ixy=\"%s\" ixz=\"%s\" iyy=\"%s\" iyz=\"%s\" izz=\"%s\"/>"
+              "</inertial>"
               % (gs(b["inertial"].com), g(b["inertial"].mass), g(I[0][0]), g(I[0][1]), g(I[0][2]),
                  g(I[1][1]), g(I[1][2]), g(I[2][2])))
-        print("mjcf <inertial pos=\"%s\" mass=\"%s\" fullinertia=\"%s\"/>"
-              % (gs(b["inertial"].com), g(b["inertial"].mass),
-                 gs([I[0][0], I[1][1], I[2][2], I[0][1], I[0][2], I[1][2]])))
+        diag, quat, err = principal_inertia(I)
+        assert err < 1e-15 * max(diag), err
+        print("mjcf <inertial pos=\"%s\" quat=\"%s\" mass=\"%s\" diaginertia=\"%s\"/>"
+              % (gs(b["inertial"].com), gs(quat), g(b["inertial"].mass), gs(diag)))
+        print("# principal-axes reconstruction error %.2g kg m^2" % err)
 
     print("\n## Revolute joints (origin = pose of the child link frame in the lumped parent frame)")
     for leg in LEGS:
@@ -383,7 +433,8 @@ def main():
                   " <limit lower=\"%s\" upper=\"%s\" effort=\"%s\" velocity=\"%s\"/>"
                   % (gs(j["origin"].p), gs(rpy), gs(j["axis"]), lim.get("lower"), lim.get("upper"),
                      lim.get("effort"), lim.get("velocity")))
-            print("mjcf <body name=\"%s\" pos=\"%s\" quat=\"%s\"> <joint name=\"%s\" axis=\"%s\" range=\"%s %s\"/>"
+            print("mjcf <body name=\"%s\" pos=\"%s\" quat=\"%s\">"
+                  " <joint name=\"%s\" axis=\"%s\" range=\"%s %s\"/>"
                   % (j["child"], gs(j["origin"].p), gs(quat), name, gs(j["axis"]), lim.get("lower"),
                      lim.get("upper")))
 
@@ -394,7 +445,8 @@ def main():
         T_SF = shank["frames"][leg + "_FOOT"]
         foot_frames[leg] = T_SF
         foot_link = robot.links[leg + "_FOOT"]
-        spheres = [c for c in foot_link.findall("collision") if c.find("geometry/sphere") is not None]
+        spheres = [c for c in foot_link.findall("collision")
+                   if c.find("geometry/sphere") is not None]
         assert len(spheres) == 1
         radius = float(spheres[0].find("geometry/sphere").get("radius"))
         T_FC = parse_origin(spheres[0])
@@ -409,17 +461,21 @@ def main():
               % (g(radius), gs(T_FC.p), gs(centre)))
 
     print("\n## Collision primitives of the reference, in the frame of the link that keeps them")
-    print("# (FOOT links keep their own geometry in our files; everything else moves to the")
-    print("#  lumped movable link.)  MJCF sizes: box = half extents, cylinder = radius half-length.")
+    print("# (Our FOOT links keep only the foot sphere, so that a contact on a FOOT link/body is")
+    print("#  always a foot-sphere contact; everything else, the foot adapter rod included, moves")
+    print("#  to the lumped movable link.)")
+    print("# MJCF sizes: box = half extents, cylinder = radius half-length.")
     for name in order + [leg + "_FOOT" for leg in LEGS]:
         if name.endswith("_FOOT"):
             owners = [(name, Transform())]
         else:
-            owners = [(m, T) for m, T in bodies[name]["frames"].items() if not m.endswith("_FOOT")]
+            owners = list(bodies[name]["frames"].items())
         print("\n# %s" % name)
         for member, T_ML in owners:
             for c in robot.links[member].findall("collision"):
                 geom = c.find("geometry")[0]
+                if member.endswith("_FOOT") and (geom.tag == "sphere") != name.endswith("_FOOT"):
+                    continue
                 T = T_ML * parse_origin(c)
                 rpy = matrix_to_rpy(T.R)
                 assert max_abs_diff(rpy_to_matrix(rpy), T.R) < 1e-15
@@ -438,8 +494,8 @@ def main():
                 else:
                     raise ValueError("unsupported collision geometry " + geom.tag)
                 print("# from %s" % member)
-                print('urdf <collision><origin xyz="%s" rpy="%s"/><geometry>%s</geometry></collision>'
-                      % (gs(T.p), gs(rpy), urdf_geom))
+                print('urdf <collision><origin xyz="%s" rpy="%s"/>'
+                      '<geometry>%s</geometry></collision>' % (gs(T.p), gs(rpy), urdf_geom))
                 print('mjcf <geom %s pos="%s" quat="%s"/>' % (mj, gs(T.p), gs(matrix_to_quat(T.R))))
 
     print("\n## Nominal foot positions at the default joint configuration (base frame)")
