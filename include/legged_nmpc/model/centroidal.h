@@ -104,14 +104,14 @@ const Vector6Tpl<Scalar>& centroidalMomentum(const RobotModel& model, RobotDataT
 
 /// A_b = A.leftCols(6) (6x6) of the last centroidalMomentumMatrix call.
 template <typename Scalar>
-Eigen::Block<const Eigen::Matrix<Scalar, 6, Eigen::Dynamic>, 6, 6> baseMomentumMatrix(
+Eigen::Block<const Eigen::Matrix<Scalar, 6, Eigen::Dynamic>, 6, 6, true> baseMomentumMatrix(
     const RobotDataTpl<Scalar>& data) {
   return data.Ag.template leftCols<6>();
 }
 
 /// A_j = A.rightCols(nj) (6 x nj) of the last centroidalMomentumMatrix call.
 template <typename Scalar>
-Eigen::Block<const Eigen::Matrix<Scalar, 6, Eigen::Dynamic>, 6, Eigen::Dynamic>
+Eigen::Block<const Eigen::Matrix<Scalar, 6, Eigen::Dynamic>, 6, Eigen::Dynamic, true>
 jointMomentumMatrix(const RobotModel& model, const RobotDataTpl<Scalar>& data) {
   return data.Ag.rightCols(model.nj());
 }
@@ -128,7 +128,7 @@ Vector6Tpl<Scalar> computeBaseTwistFromMomentum(const RobotModel& model,
                     std::is_same_v<typename JointVector::Scalar, Scalar>,
                 "h and v_j must have the scalar type of the RobotDataTpl");
   checkSize("h", h.size(), 6, "h = [m v_com (3); L_com (3)], world");
-  checkSize("v_j", v_j.size(), model.nj(), "joint velocities in leg order (nj)");
+  internal::checkDimension("v_j", v_j.size(), model.nj(), "nj", "joint velocities, leg order");
   Vector6Tpl<Scalar> rhs = h;
   for (int j = 0; j < model.nj(); ++j) rhs -= data.Ag.col(6 + j) * v_j(j);
   const Vector3Tpl<Scalar> r_BG = data.com - data.oMi[0].p;

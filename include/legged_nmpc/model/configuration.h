@@ -10,6 +10,7 @@
 
 #include "legged_nmpc/common/check.h"
 #include "legged_nmpc/model/euler_zyx.h"
+#include "legged_nmpc/model/kinematics.h"
 #include "legged_nmpc/model/leg_frames.h"
 #include "legged_nmpc/model/robot_model.h"
 
@@ -50,8 +51,8 @@ inline Eigen::VectorXd neutralConfiguration(const RobotModel& model, const LegFr
 /// world angular velocity), q_j += v_j dt. Theta is re-extracted near its old value.
 inline Eigen::VectorXd integrateConfiguration(const RobotModel& model, const Eigen::VectorXd& q,
                                               const Eigen::VectorXd& v, double dt) {
-  checkSize("q", q.size(), model.nq(), "q = [p_WB, theta_WB ZYX, q_j] (nq)");
-  checkSize("v", v.size(), model.nv(), "v = [v_WB, omega_WB (world), v_j] (nv)");
+  internal::checkDimension("q", q.size(), model.nq(), "nq", "q = [p_WB, theta_WB ZYX, q_j]");
+  internal::checkDimension("v", v.size(), model.nv(), "nv", "v = [v_WB, omega_WB (world), v_j]");
   Eigen::VectorXd out = q;
   out.head<3>() += dt * v.head<3>();
   const Eigen::Vector3d theta = q.segment<3>(3);

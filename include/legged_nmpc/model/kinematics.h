@@ -7,6 +7,7 @@
 /// (Featherstone); the base's body twist is [R_WB^T v_WB; R_WB^T omega_WB].
 
 #include <Eigen/Core>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -21,12 +22,22 @@ namespace legged_nmpc {
 
 namespace internal {
 
+/// checkSize() with the dimension's name after the expected size, as in
+/// "q has size 17, expected 18 (nq); hint: ...".
+inline void checkDimension(const char* what, long got, long expected, const char* dimension,
+                           const char* hint) {
+  if (got == expected) return;
+  throw std::invalid_argument(std::string(what) + " has size " + std::to_string(got) +
+                              ", expected " + std::to_string(expected) + " (" + dimension +
+                              "); hint: " + hint);
+}
+
 template <typename Scalar, typename Derived>
 void checkConfigurationSize(const RobotModel& model, const Eigen::MatrixBase<Derived>& q) {
   static_assert(std::is_same_v<typename Derived::Scalar, Scalar>,
                 "q must have the scalar type of the RobotDataTpl");
-  checkSize("q", q.size(), model.nq(),
-            "q = [p_WB (3), theta_WB ZYX yaw-pitch-roll (3), q_j (nj, leg order)] (nq)");
+  checkDimension("q", q.size(), model.nq(), "nq",
+                 "q = [p_WB (3), theta_WB ZYX yaw-pitch-roll (3), q_j (nj, leg order)]");
 }
 
 template <typename Scalar, typename Derived>
@@ -34,8 +45,8 @@ void checkVelocitySize(const RobotModel& model, const Eigen::MatrixBase<Derived>
                        const char* what = "v") {
   static_assert(std::is_same_v<typename Derived::Scalar, Scalar>,
                 "v must have the scalar type of the RobotDataTpl");
-  checkSize(what, v.size(), model.nv(),
-            "v = [v_WB (3, world), omega_WB (3, world), v_j (nj, leg order)] (nv)");
+  checkDimension(what, v.size(), model.nv(), "nv",
+                 "v = [v_WB (3, world), omega_WB (3, world), v_j (nj, leg order)]");
 }
 
 /// The base body twist [R^T v_WB; R^T omega_WB] (own frame) from the first 6 entries of v.
