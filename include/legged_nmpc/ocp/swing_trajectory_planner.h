@@ -1,0 +1,238 @@
+#pragma once
+/// @file swing_trajectory_planner.h
+/// Swing-foot height references: the v^REF(t) of the swing normal-velocity constraint, paper
+/// eq. (8b): v_foot · n̂ − v^REF(t) = 0 for a foot in swing (flat ground, n̂ = e_z).
+///
+/// Per leg and swing phase [t_lo, t_td] the height reference z(t) is two cubic (Hermite)
+/// segments, lift-off → apex → touchdown, as in the reference toolbox's spline CPG:
+///   z(t_lo)  = z_lo          ż(t_lo)  = s · v_liftoff      (0.2 m/s)
+///   z(t_ap)  = z_lo + s · h  ż(t_ap)  = 0                  (apex at mid-swing, h = 0.1 m)
+///   z(t_td)  = z_td          ż(t_td)  = s · v_touchdown    (−0.4 m/s)
+/// so z is C¹ (velocity 0 at the apex on both sides). The scaling
+///   s = min(1, (t_td − t_lo) / swing_time_scale)
+/// (the toolbox's rule) shrinks lift-off/touchdown velocities and swing height of swings
+/// shorter than swing_time_scale (0.15 s). Why: a cubic of duration T rising by h with boundary
+/// velocity v needs accelerations ~ h/T² + v/T; a 30 ms swing of flying_trot or skipping would
+/// need tens of g to rise 10 cm and come back. With h and v scaled by s ∝ T the acceleration
+/// grows only like 1/T and the shape of the profile is kept.
+///
+/// Heights. The first swing of a leg in the window lifts off at the height given for that leg
+/// (the foot's height at its last lift-off for a foot already in swing at t0, its current height
+/// for a foot in contact) and lands at the ground height given for that leg; later swings of the
+/// same leg lift off from that ground height. Outside swings z is the stance height (ground
+/// height after a touchdown, lift-off height before the first swing) and ż = 0.
+///
+/// Open ends. A swing whose lift-off is not in the schedule (started before its first event) is
+/// planned as if it lifted off at t0 from the given height; a swing whose touchdown is beyond the
+/// schedule's last event lands at max(t1, t_lo) + touchdown_after_horizon (0.2 s), as in the
+/// toolbox. GaitSchedule::modeSchedule() extends the schedule so that neither happens for
+/// the gait templates except the endless swing of pawup.
+///
+/// Lifecycle: construct (allocates) → update() once per MPC iteration (no allocation while a
+/// leg has at most kReservedSwings swings in the window) → queries (never allocate).
+
+#include <algorithm>
+#include <array>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "legged_nmpc/common/config.h"
+#include "legged_nmpc/ocp/contact_flags.h"
+#include "legged_nmpc/ocp/mode_schedule.h"
+
+namespace legged_nmpc {
+
+/// Settings of the swing planner (defaults = ocs2_defaults.md "Swing trajectory").
+struct SwingTrajectorySettings {
+  double liftoff_velocity = 0.2;         ///< ż at lift-off (m/s), before scaling
+  double touchdown_velocity = -0.4;      ///< ż at touchdown (m/s), before scaling; ≤ 0
+  double swing_height = 0.1;             ///< apex above the lift-off height (m), before scaling
+  double swing_time_scale = 0.15;        ///< swings shorter than this are scaled down (s), > 0
+  double touchdown_after_horizon = 0.2;  ///< swing time past t1 for an unscheduled touchdown (s)
+};
+
+/// Reads SwingTrajectorySettings from @p node strictly: keys liftoff_velocity,
+/// touchdown_velocity, swing_height, swing_time_scale, touchdown_after_horizon, all required.
+/// Throws ConfigError naming the file and key (also for swing_time_scale ≤ 0,
+/// touchdown_after_horizon ≤ 0 or a negative swing_height).
+SwingTrajectorySettings loadSwingTrajectorySettings(const ConfigNode& node);
+
+/// One planned swing of one leg: two cubic Hermite segments joined at the apex.
+struct SwingPhase {
+  double liftoff_time = 0.0;        ///< t_lo (s)
+  double apex_time = 0.0;           ///< t_ap = (t_lo + t_td) / 2 (s)
+  double touchdown_time = 0.0;      ///< t_td (s)
+  double liftoff_height = 0.0;      ///< z_lo (m)
+  double apex_height = 0.0;         ///< z_lo + s·h (m)
+  double touchdown_height = 0.0;    ///< z_td (m)
+  double liftoff_velocity = 0.0;    ///< s · v_liftoff (m/s)
+  double touchdown_velocity = 0.0;  ///< s · v_touchdown (m/s)
+  double scaling = 1.0;             ///< s = min(1, (t_td − t_lo) / swing_time_scale)
+  bool liftoff_scheduled = true;    ///< false: lift-off was before the schedule, taken at t0
+  bool touchdown_scheduled = true;  ///< false: touchdown after the schedule (touchdown_after_horizon)
+
+  /// Height reference z(t) (m), t ∈ [liftoff_time, touchdown_time].
+  double height(double t) const {
+    return t < apex_time ? hermite(liftoff_time, apex_time, liftoff_height, liftoff_velocity,
+                                   apex_height, 0.0, t, false)
+                         : hermite(apex_time, touchdown_time, apex_height, 0.0, touchdown_height,
+                                   touchdown_velocity, t, false);
+  }
+  /// Vertical velocity reference ż(t) (m/s), the v^REF of eq. (8b).
+  double velocity(double t) const {
+    return t < apex_time ? hermite(liftoff_time, apex_time, liftoff_height, liftoff_velocity,
+                                   apex_height, 0.0, t, true)
+                         : hermite(apex_time, touchdown_time, apex_height, 0.0, touchdown_height,
+                                   touchdown_velocity, t, true);
+  }
+
+ private:
+  // Cubic Hermite segment on [t0, t1] through (p0, v0) and (p1, v1): value or derivative at t.
+  static double hermite(double t0, double t1, double p0, double v0, double p1, double v1,
+                        double t, bool derivative) {
+    const double h = t1 - t0;
+    const double s = (t - t0) / h;
+    const double s2 = s * s;
+    const double s3 = s2 * s;
+    if (!derivative) {
+      return (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * h * v0 + (-2 * s3 + 3 * s2) * p1 +
+             (s3 - s2) * h * v1;
+    }
+    return ((6 * s2 - 6 * s) * p0 + (-6 * s2 + 6 * s) * p1) / h + (3 * s2 - 4 * s + 1) * v0 +
+           (3 * s2 - 2 * s) * v1;
+  }
+};
+
+/// Plans the z references of all swing phases in the MPC window (see the file comment).
+class SwingTrajectoryPlanner {
+ public:
+  /// Swings per leg that update() can store without allocating.
+  static constexpr int kReservedSwings = 32;
+
+  /// Throws std::invalid_argument for swing_time_scale ≤ 0, touchdown_after_horizon ≤ 0 or
+  /// swing_height < 0.
+  explicit SwingTrajectoryPlanner(const SwingTrajectorySettings& settings = {})
+      : settings_(settings) {
+    if (!(settings_.swing_time_scale > 0.0)) {
+      throw std::invalid_argument("SwingTrajectorySettings::swing_time_scale must be > 0");
+    }
+    if (!(settings_.touchdown_after_horizon > 0.0)) {
+      throw std::invalid_argument("SwingTrajectorySettings::touchdown_after_horizon must be > 0");
+    }
+    if (!(settings_.swing_height >= 0.0)) {
+      throw std::invalid_argument("SwingTrajectorySettings::swing_height must be >= 0");
+    }
+    for (auto& swings : swings_) swings.reserve(kReservedSwings);
+    stance_heights_.fill(0.0);
+  }
+
+  /// Plans every swing phase of @p schedule that overlaps [@p t0, @p t1].
+  /// @p liftoff_heights (m, per leg): for a foot in swing at t0 its height at lift-off, else its
+  /// current (stance) height. @p ground_heights (m, per leg): the height at which the foot will
+  /// touch down (flat ground: the same value for all legs). Throws std::invalid_argument if
+  /// t1 < t0.
+  void update(const ModeSchedule& schedule, double t0, double t1,
+              const std::array<double, kNumLegs>& liftoff_heights,
+              const std::array<double, kNumLegs>& ground_heights) {
+    if (!(t1 >= t0)) {
+      throw std::invalid_argument("SwingTrajectoryPlanner::update: t1 = " + std::to_string(t1) +
+                                  " is before t0 = " + std::to_string(t0));
+    }
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      std::vector<SwingPhase>& swings = swings_[leg];
+      swings.clear();
+      stance_heights_[leg] = liftoff_heights[leg];
+      double z_liftoff = liftoff_heights[leg];
+      double t = t0;
+      while (t <= t1) {
+        const LegPhase phase = schedule.legPhaseAt(leg, t);
+        if (!phase.in_contact) {
+          swings.push_back(makeSwing(phase, t0, t1, z_liftoff, ground_heights[leg]));
+          z_liftoff = ground_heights[leg];
+        }
+        if (!phase.hasEnd()) break;
+        t = phase.end_time;
+      }
+    }
+  }
+  /// As above on flat ground at the lift-off heights (touchdown height = lift-off height).
+  void update(const ModeSchedule& schedule, double t0, double t1,
+              const std::array<double, kNumLegs>& liftoff_heights) {
+    update(schedule, t0, t1, liftoff_heights, liftoff_heights);
+  }
+
+  /// The planned swing of @p leg (0..3) that contains @p t (closed interval), or nullptr if the
+  /// foot is in stance at t (or t is outside the planned window).
+  const SwingPhase* swingAt(int leg, double t) const {
+    const std::vector<SwingPhase>& swings = swings_[leg];
+    // Last swing with liftoff_time ≤ t.
+    auto it = std::upper_bound(swings.begin(), swings.end(), t,
+                               [](double time, const SwingPhase& s) { return time < s.liftoff_time; });
+    if (it == swings.begin()) return nullptr;
+    --it;
+    return t <= it->touchdown_time ? &*it : nullptr;
+  }
+
+  /// Height reference z(t) of foot @p leg (m): the swing spline in a swing, the stance height
+  /// otherwise.
+  double zReference(int leg, double t) const {
+    if (const SwingPhase* swing = swingAt(leg, t)) return swing->height(t);
+    return stanceHeight(leg, t);
+  }
+  /// Vertical velocity reference ż(t) of foot @p leg (m/s) = v^REF of eq. (8b); 0 in stance.
+  double zVelocityReference(int leg, double t) const {
+    if (const SwingPhase* swing = swingAt(leg, t)) return swing->velocity(t);
+    return 0.0;
+  }
+  /// Apex time of the swing of @p leg containing @p t; NaN if the foot is not in swing at t.
+  double apexTime(int leg, double t) const {
+    if (const SwingPhase* swing = swingAt(leg, t)) return swing->apex_time;
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+
+  /// All planned swings of @p leg, by time.
+  const std::vector<SwingPhase>& swings(int leg) const { return swings_[leg]; }
+  /// The settings.
+  const SwingTrajectorySettings& settings() const { return settings_; }
+
+ private:
+  SwingPhase makeSwing(const LegPhase& phase, double t0, double t1, double z_liftoff,
+                       double z_ground) const {
+    SwingPhase swing;
+    swing.liftoff_scheduled = phase.hasStart();
+    swing.touchdown_scheduled = phase.hasEnd();
+    swing.liftoff_time = phase.hasStart() ? phase.start_time : t0;
+    swing.touchdown_time = phase.hasEnd()
+                               ? phase.end_time
+                               : std::max(t1, swing.liftoff_time) + settings_.touchdown_after_horizon;
+    swing.apex_time = 0.5 * (swing.liftoff_time + swing.touchdown_time);
+    swing.scaling =
+        std::min(1.0, (swing.touchdown_time - swing.liftoff_time) / settings_.swing_time_scale);
+    swing.liftoff_height = z_liftoff;
+    swing.apex_height = z_liftoff + swing.scaling * settings_.swing_height;
+    swing.touchdown_height = z_ground;
+    swing.liftoff_velocity = swing.scaling * settings_.liftoff_velocity;
+    swing.touchdown_velocity = swing.scaling * settings_.touchdown_velocity;
+    return swing;
+  }
+
+  // Height of a foot in stance at t: the ground height after the last swing before t, the
+  // lift-off height before the first one.
+  double stanceHeight(int leg, double t) const {
+    const std::vector<SwingPhase>& swings = swings_[leg];
+    double z = stance_heights_[leg];
+    for (const SwingPhase& swing : swings) {
+      if (swing.touchdown_time > t) break;
+      z = swing.touchdown_height;
+    }
+    return z;
+  }
+
+  SwingTrajectorySettings settings_;
+  std::array<std::vector<SwingPhase>, kNumLegs> swings_;
+  std::array<double, kNumLegs> stance_heights_{};
+};
+
+}  // namespace legged_nmpc
