@@ -33,7 +33,8 @@ gaits:
     switching_times: [0.0, 0.15, 0.40, 0.55, 0.80]
   lindyhop:
     modes: [LF_RH, STANCE, RF_LH, STANCE, LF_LH, RF_RH, LF_LH, STANCE, RF_RH, LF_LH, RF_RH, STANCE]
-    switching_times: [0.00, 0.35, 0.45, 0.80, 0.90, 1.125, 1.35, 1.70, 1.80, 2.025, 2.25, 2.60, 2.70]
+    switching_times: [0.00, 0.35, 0.45, 0.80, 0.90, 1.125, 1.35, 1.70, 1.80, 2.025, 2.25, 2.60,
+                      2.70]
   skipping:
     modes: [LF_RH, FLY, LF_RH, FLY, RF_LH, FLY, RF_LH, FLY]
     switching_times: [0.00, 0.27, 0.30, 0.57, 0.60, 0.87, 0.90, 1.17, 1.20]

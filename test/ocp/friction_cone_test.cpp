@@ -82,7 +82,8 @@ TEST(FrictionCone, Values) {
 TEST(FrictionCone, GradientAndHessianMatchFiniteDifferences) {
   const FrictionCone cone;
   for (const Eigen::Vector3d& f : randomForces(300, 17)) {
-    const Eigen::Vector3d g_fd = fdGradient([&](const Eigen::Vector3d& x) { return cone.value(x); }, f);
+    const Eigen::Vector3d g_fd =
+        fdGradient([&](const Eigen::Vector3d& x) { return cone.value(x); }, f);
     EXPECT_LE(relError(cone.gradient(f), g_fd), 1e-6) << f.transpose();
     const Eigen::Matrix3d H_fd =
         fdJacobian([&](const Eigen::Vector3d& x) { return cone.gradient(x); }, f);
@@ -98,7 +99,8 @@ TEST(FrictionCone, BarrierModelMatchesFiniteDifferences) {
   const FrictionCone cone;
   for (const Eigen::Vector3d& f : randomForces(300, 23)) {
     const double h = cone.value(f);
-    if (std::abs(h - cone.barrier().delta()) < 1e-3) continue;  // B is only C²: keep the stencil off δ
+    // B is only C²: keep the finite-difference stencil off δ.
+    if (std::abs(h - cone.barrier().delta()) < 1e-3) continue;
     const ForceQuadraticModel exact = cone.barrierModel(f, BarrierCurvature::kExact);
     EXPECT_DOUBLE_EQ(exact.value, cone.barrierValue(f));
     const Eigen::Vector3d g_fd =

@@ -96,8 +96,9 @@ class FrictionCone {
   double barrierValue(const Eigen::Vector3d& f) const { return barrier_.value(value(f)); }
   /// Quadratic model of B(h(f)) w.r.t. f: value, B'(h)∇h and the Hessian chosen by
   /// @p curvature. Allocation-free.
-  ForceQuadraticModel barrierModel(const Eigen::Vector3d& f,
-                                   BarrierCurvature curvature = BarrierCurvature::kGaussNewton) const {
+  ForceQuadraticModel barrierModel(
+      const Eigen::Vector3d& f,
+      BarrierCurvature curvature = BarrierCurvature::kGaussNewton) const {
     const double r = radius(f);
     const double h = mu_c_ * f.z() - r;
     const BarrierExpansion b = barrier_.expansion(h);

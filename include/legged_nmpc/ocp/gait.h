@@ -36,7 +36,8 @@ class Gait {
                                   "got " + std::to_string(switching_times_.size()));
     }
     if (switching_times_.front() != 0.0) {
-      throw std::invalid_argument("gait '" + name_ + "': the switching times must start at 0, got " +
+      throw std::invalid_argument("gait '" + name_ +
+                                  "': the switching times must start at 0, got " +
                                   std::to_string(switching_times_.front()));
     }
     for (std::size_t k = 1; k < switching_times_.size(); ++k) {

@@ -131,9 +131,11 @@ class GaitSchedule {
     } else {
       out->reset(contactFlagsAt(t0));
     }
-    ContactFlags unfinished_swings = ContactFlags::fly();  // legs in swing at t1, not landed yet
+    // Legs in swing at t1 that have not landed yet (as a bit set: "in contact" = unfinished).
+    const ContactFlags flags_t1 = contactFlagsAt(t1);
+    ContactFlags unfinished_swings = ContactFlags::fly();
     for (int leg = 0; leg < kNumLegs; ++leg) {
-      unfinished_swings.setContact(leg, contactFlagsAt(t1).inSwing(leg));
+      unfinished_swings.setContact(leg, flags_t1.inSwing(leg));
     }
     const double t_limit = t1 + 2.0 * library_.maxDuration();
     for (;;) {
@@ -254,7 +256,8 @@ class GaitSchedule {
       if (gait.legChanges(leg)) {
         const double period = gait.duration();
         const int n = gait.numModes();
-        const double last_cycle = std::max(0.0, std::floor((t_hi - start + kTimeTolerance) / period));
+        const double last_cycle =
+            std::max(0.0, std::floor((t_hi - start + kTimeTolerance) / period));
         for (double cycle = last_cycle; cycle >= 0.0; cycle -= 1.0) {
           for (int k = n - 1; k >= 0; --k) {
             if (cycle == 0.0 && k == 0) break;  // the segment start: handled below

@@ -71,7 +71,8 @@ struct SwingPhase {
   double touchdown_velocity = 0.0;  ///< s · v_touchdown (m/s)
   double scaling = 1.0;             ///< s = min(1, (t_td − t_lo) / swing_time_scale)
   bool liftoff_scheduled = true;    ///< false: lift-off was before the schedule, taken at t0
-  bool touchdown_scheduled = true;  ///< false: touchdown after the schedule (touchdown_after_horizon)
+  /// false: touchdown after the schedule, planned touchdown_after_horizon past t1
+  bool touchdown_scheduled = true;
 
   /// Height reference z(t) (m), t ∈ [liftoff_time, touchdown_time].
   double height(double t) const {
@@ -168,8 +169,9 @@ class SwingTrajectoryPlanner {
   const SwingPhase* swingAt(int leg, double t) const {
     const std::vector<SwingPhase>& swings = swings_[leg];
     // Last swing with liftoff_time ≤ t.
-    auto it = std::upper_bound(swings.begin(), swings.end(), t,
-                               [](double time, const SwingPhase& s) { return time < s.liftoff_time; });
+    auto it = std::upper_bound(
+        swings.begin(), swings.end(), t,
+        [](double time, const SwingPhase& swing) { return time < swing.liftoff_time; });
     if (it == swings.begin()) return nullptr;
     --it;
     return t <= it->touchdown_time ? &*it : nullptr;
@@ -204,9 +206,9 @@ class SwingTrajectoryPlanner {
     swing.liftoff_scheduled = phase.hasStart();
     swing.touchdown_scheduled = phase.hasEnd();
     swing.liftoff_time = phase.hasStart() ? phase.start_time : t0;
-    swing.touchdown_time = phase.hasEnd()
-                               ? phase.end_time
-                               : std::max(t1, swing.liftoff_time) + settings_.touchdown_after_horizon;
+    swing.touchdown_time =
+        phase.hasEnd() ? phase.end_time
+                       : std::max(t1, swing.liftoff_time) + settings_.touchdown_after_horizon;
     swing.apex_time = 0.5 * (swing.liftoff_time + swing.touchdown_time);
     swing.scaling =
         std::min(1.0, (swing.touchdown_time - swing.liftoff_time) / settings_.swing_time_scale);
