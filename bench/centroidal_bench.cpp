@@ -12,6 +12,7 @@
 #include "legged_nmpc/model/leg_frames.h"
 #include "legged_nmpc/model/robot_model.h"
 #include "legged_nmpc/ocp/centroidal_dynamics.h"
+#include "legged_nmpc/ocp/centroidal_dynamics_reference.h"
 
 namespace legged_nmpc {
 namespace {
@@ -106,6 +107,28 @@ void benchJacobiansWithFeet(benchmark::State& state, CentroidalModelKind kind) {
   }
 }
 
+/// The alternative: forward-mode AD (AutoDiffScalar, 48 fixed directions) through the
+/// rigid-body model's generic CMM / kinematics (centroidal_dynamics_reference.h).
+void benchAutoDiffReference(benchmark::State& state, CentroidalModelKind kind) {
+  const CentroidalFixture& fx = fixture();
+  static CentroidalDynamics srbd(fx.model, fx.legs, CentroidalModelKind::kSingleRigidBody);
+  static CentroidalDynamicsAutoDiff ad_full(fx.model, CentroidalModelKind::kFullCentroidal,
+                                            srbd.comNominalInBase(), srbd.inertiaNominalInBase());
+  static CentroidalDynamicsAutoDiff ad_srbd(fx.model, CentroidalModelKind::kSingleRigidBody,
+                                            srbd.comNominalInBase(), srbd.inertiaNominalInBase());
+  CentroidalDynamicsAutoDiff& ad = kind == CentroidalModelKind::kFullCentroidal ? ad_full : ad_srbd;
+  static StateVector f;
+  static StateMatrix dfds;
+  static StateInputMatrix dfdu;
+  static std::size_t i = 0;
+  for (auto _ : state) {
+    i = (i + 1) % fx.states.size();
+    ad.linearize(fx.states[i], fx.inputs[i], &f, &dfds, &dfdu);
+    benchmark::DoNotOptimize(dfds.data());
+    benchmark::DoNotOptimize(dfdu.data());
+  }
+}
+
 }  // namespace
 }  // namespace legged_nmpc
 
@@ -130,6 +153,13 @@ static void BM_CentroidalDynamicsJacobiansWithFeetFull(benchmark::State& state) 
   legged_nmpc::benchJacobiansWithFeet(state, CentroidalModelKind::kFullCentroidal);
 }
 
+static void BM_CentroidalDynamicsJacobiansAutoDiffSrbd(benchmark::State& state) {
+  legged_nmpc::benchAutoDiffReference(state, CentroidalModelKind::kSingleRigidBody);
+}
+static void BM_CentroidalDynamicsJacobiansAutoDiffFull(benchmark::State& state) {
+  legged_nmpc::benchAutoDiffReference(state, CentroidalModelKind::kFullCentroidal);
+}
+
 // f alone is well under a microsecond: time batches of 100 calls.
 LEGGED_NMPC_BENCHMARK_BATCH(BM_CentroidalDynamicsSrbd, 100);
 LEGGED_NMPC_BENCHMARK_BATCH(BM_CentroidalDynamicsFull, 100);
@@ -137,3 +167,10 @@ LEGGED_NMPC_BENCHMARK(BM_CentroidalDynamicsJacobiansSrbd);
 LEGGED_NMPC_BENCHMARK(BM_CentroidalDynamicsJacobiansFull);
 LEGGED_NMPC_BENCHMARK(BM_CentroidalDynamicsJacobiansWithFeetSrbd);
 LEGGED_NMPC_BENCHMARK(BM_CentroidalDynamicsJacobiansWithFeetFull);
+// The AD baseline is slow: fewer repetitions keep the suite short.
+BENCHMARK(BM_CentroidalDynamicsJacobiansAutoDiffSrbd)->Apply([](benchmark::internal::Benchmark* b) {
+  legged_nmpc::bench::configure(b, 200);
+});
+BENCHMARK(BM_CentroidalDynamicsJacobiansAutoDiffFull)->Apply([](benchmark::internal::Benchmark* b) {
+  legged_nmpc::bench::configure(b, 200);
+});
