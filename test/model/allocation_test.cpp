@@ -34,6 +34,7 @@ TEST(ModelAllocation, AlgorithmsAllocateNothing) {
     p = framePosition(model, data, foot_id);
     footJacobians(model, data, q);
     sink += legJacobian(data, 1)(0, 0);
+    sink += footBiasAccelerations(model, data, q, v)[3](2);
     rnea(model, data, q, v, a);
     nonLinearEffects(model, data, q, v);
     computeGeneralizedGravity(model, data, q);

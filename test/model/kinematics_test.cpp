@@ -121,6 +121,28 @@ TEST(Kinematics, BodyTwistsMatchFootJacobian) {
   }
 }
 
+// dJ/dt v = d/dt (J(q(t)) v) along q(t) = q (+) t v with v constant in our coordinates.
+TEST(Kinematics, FootBiasAccelerationsMatchFiniteDifferences) {
+  const RobotModel& model = anymalModel();
+  RobotData data(model), fd(model);
+  std::mt19937 rng(35);
+  const double eps = 1e-6;
+  for (int trial = 0; trial < 100; ++trial) {
+    const Eigen::VectorXd q = randomConfiguration(model, rng);
+    const Eigen::VectorXd v = randomVector(model.nv(), rng);
+    const std::vector<Eigen::Matrix<double, 6, 1>> bias = footBiasAccelerations(model, data, q, v);
+    const std::vector<Eigen::Matrix<double, 6, Eigen::Dynamic>> J_plus =
+        footJacobians(model, fd, integrateConfiguration(model, q, v, eps));
+    const std::vector<Eigen::Matrix<double, 6, Eigen::Dynamic>> J_minus =
+        footJacobians(model, fd, integrateConfiguration(model, q, v, -eps));
+    for (int leg = 0; leg < model.numLegs(); ++leg) {
+      const Eigen::Matrix<double, 6, 1> expected = (J_plus[leg] - J_minus[leg]) * v / (2 * eps);
+      EXPECT_LT((bias[leg] - expected).norm() / std::max(1.0, expected.norm()), 1e-6)
+          << "trial " << trial << " leg " << leg;
+    }
+  }
+}
+
 TEST(Kinematics, ErrorsNameTheProblem) {
   const RobotModel& model = anymalModel();
   RobotData data(model);

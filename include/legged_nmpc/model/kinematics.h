@@ -185,4 +185,37 @@ const Matrix3Tpl<Scalar>& legJacobian(const RobotDataTpl<Scalar>& data, int leg)
   return data.J_leg[leg];
 }
 
+/// The foot accelerations that do not come from a: [a_F; alpha_F] = J_WF a + dJ_WF/dt v, and
+/// this returns dJ_WF/dt v per leg (6: classical linear acceleration of the foot point, angular
+/// acceleration; world) at @p q (nq), @p v (nv). Needed to track foot accelerations (WBC).
+/// Overwrites data.oMi, data.v and data.a. @return data.a_WF_bias.
+template <typename Scalar, typename ConfigVector, typename TangentVector>
+const std::vector<Vector6Tpl<Scalar>>& footBiasAccelerations(
+    const RobotModel& model, RobotDataTpl<Scalar>& data, const Eigen::MatrixBase<ConfigVector>& q,
+    const Eigen::MatrixBase<TangentVector>& v) {
+  using Vector3 = Vector3Tpl<Scalar>;
+  forwardKinematics(model, data, q, v);
+  // Base at a = 0: d/dt [R^T v_WB; R^T w] = [-w_B x v_B; 0] (see rnea.h).
+  const Vector3 v_B = data.v[0].template head<3>(), w_B = data.v[0].template tail<3>();
+  data.a[0].template head<3>() = -w_B.cross(v_B);
+  data.a[0].template tail<3>().setZero();
+  for (int b = 1; b < model.numBodies(); ++b) {
+    Vector6Tpl<Scalar> S_qd = Vector6Tpl<Scalar>::Zero();
+    S_qd.template tail<3>() = model.jointAxis(b).template cast<Scalar>() * v(5 + b);
+    data.a[b] = data.liMi[b].actInvMotion(data.a[model.parent(b)]) +
+                crossMotion<Scalar>(data.v[b], S_qd);
+  }
+  for (int leg = 0; leg < model.numLegs(); ++leg) {
+    const int b = model.footBody(leg);
+    const Vector3 r = model.footPlacement(leg).p.template cast<Scalar>();
+    const Vector3 w = data.v[b].template tail<3>(), dw = data.a[b].template tail<3>();
+    const Vector3 v_point = data.v[b].template head<3>() + w.cross(r);
+    // p'' = R (dv/dt + dw/dt x r + w x v_point), body coordinates differentiated in the body.
+    const Vector3 acc = data.a[b].template head<3>() + dw.cross(r) + w.cross(v_point);
+    data.a_WF_bias[leg].template head<3>() = data.oMi[b].R * acc;
+    data.a_WF_bias[leg].template tail<3>() = data.oMi[b].R * dw;
+  }
+  return data.a_WF_bias;
+}
+
 }  // namespace legged_nmpc

@@ -38,6 +38,7 @@ class RobotDataTpl {
         p_WF(model.numLegs(), Vector3::Zero()),
         J_WF(model.numLegs(), Matrix6X::Zero(6, model.nv())),
         J_leg(model.numLegs(), Matrix3::Zero()),
+        a_WF_bias(model.numLegs(), Vector6::Zero()),
         tau(VectorX::Zero(model.nv())),
         nle(VectorX::Zero(model.nv())),
         g(VectorX::Zero(model.nv())),
@@ -56,6 +57,9 @@ class RobotDataTpl {
   std::vector<Vector3> p_WF;   ///< per leg: foot position in world (3)
   std::vector<Matrix6X> J_WF;  ///< per leg: [v_F; w_F] (world) = J_WF v (6 x nv)
   std::vector<Matrix3> J_leg;  ///< per leg: d v_F / d v_j of that leg's 3 joints (3x3)
+  /// per leg: dJ_WF/dt v = [classical linear acceleration; angular acceleration] of the foot
+  /// (world) when a = 0 (footBiasAccelerations) (6)
+  std::vector<Vector6> a_WF_bias;
 
   // --- dynamics ---
   VectorX tau;  ///< rnea: generalized forces dual to v (nv); base part [force_W; torque_W at p_WB]
