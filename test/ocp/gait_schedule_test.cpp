@@ -160,6 +160,55 @@ TEST(GaitSchedule, StanceTrotStanceIsClean) {
   }
 }
 
+// Stance → gait → stance for the walking and trotting templates: every swing in the schedule is
+// a complete swing of the template (none is cut at either switch) and the robot stands after.
+TEST(GaitSchedule, StanceSwitchesCutNoSwingOfTheWalkingTemplates) {
+  for (const std::string name : {"trot", "standing_trot", "standing_pace", "static_walk",
+                                 "dynamic_walk", "lindyhop"}) {
+    const Gait& gait = library().at(name);
+    // Swing durations of the periodic gait, from a window far from its start.
+    const GaitSchedule periodic(library(), name, 0.0);
+    const double T = gait.duration();
+    const ModeSchedule reference = periodic.modeSchedule(10 * T, 12 * T);
+    std::vector<double> template_swings;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      for (double t = 10 * T; t < 12 * T; t += 0.005) {
+        const LegPhase phase = reference.legPhaseAt(leg, t);
+        if (!phase.in_contact) template_swings.push_back(phase.end_time - phase.start_time);
+      }
+    }
+    GaitSchedule schedule(library(), "stance", 0.0);
+    const double t_on = schedule.requestGait(name, 0.3);
+    const double t_off = schedule.requestGait("stance", t_on + 2.0 * T + 0.1);
+    const ModeSchedule modes = schedule.modeSchedule(0.0, t_off + 1.0);
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      for (double t = 0.0; t < t_off + 1.0; t += 0.005) {
+        const LegPhase phase = modes.legPhaseAt(leg, t);
+        if (phase.in_contact) continue;
+        const double duration = phase.end_time - phase.start_time;
+        bool found = false;
+        for (const double d : template_swings) found |= std::abs(d - duration) < 1e-9;
+        EXPECT_TRUE(found) << name << " leg " << leg << ": swing of " << duration << " s at "
+                           << phase.start_time;
+      }
+      EXPECT_TRUE(modes.legPhaseAt(leg, t_off).in_contact) << name;
+      EXPECT_FALSE(modes.legPhaseAt(leg, t_off + 1.0).hasEnd()) << name;
+    }
+  }
+}
+
+// The documented limit: flying_trot → stance lands the pair that lifted off at the start of the
+// final flight phase after 30 ms.
+TEST(GaitSchedule, FlightTemplatesLandTheLastPairAtTheSwitch) {
+  GaitSchedule schedule(library(), "flying_trot", 0.0);
+  EXPECT_DOUBLE_EQ(schedule.requestGait("stance", 0.5), 0.6);
+  const ModeSchedule modes = schedule.modeSchedule(0.5, 1.5);
+  const LegPhase rf = modes.legPhaseAt(kRF, 0.58);
+  EXPECT_FALSE(rf.in_contact);
+  EXPECT_NEAR(rf.start_time, 0.57, 1e-12);
+  EXPECT_NEAR(rf.end_time, 0.6, 1e-12);
+}
+
 TEST(GaitSchedule, HorizonIncludesLiftoffOfSwingsInProgressAtT0) {
   const GaitSchedule schedule(library(), "trot", 0.0);
   // At t0 = 0.5 RF_LH is in contact, LF and RH swing since 0.35.

@@ -16,7 +16,13 @@
 /// new gait in the middle of a swing of another leg and produce swings of a few milliseconds.
 /// The new gait then starts at the beginning of its own cycle and repeats from there. Switching
 /// from or to "stance" is therefore clean: stance → trot at a 0.5 s boundary of stance lifts off
-/// the first trot pair there; trot → stance at a 0.7 s boundary lands the pair in swing.
+/// the first trot pair there; trot → stance at a 0.7 s boundary lands the pair in swing. One
+/// limit of the rule: the templates that end in a flight phase (flying_trot, pace, skipping) lift
+/// a pair off at the start of that flight (20–30 ms before the boundary) to land it in the next
+/// cycle; a switch to a gait that has this pair in contact at its start (stance, for example)
+/// lands it at the boundary after that short swing, which the swing planner scales down
+/// (swing_time_scale). Any switch instant of these gaits cuts some swing; the boundary cuts the
+/// least for all other templates.
 ///
 /// A request cancels every switch that was scheduled after its request time (the latest request
 /// wins), so requests are meant to be made with non-decreasing request times, as the MPC does.
