@@ -1,0 +1,83 @@
+#pragma once
+/// @file wbc_settings.h
+/// Settings of the whole-body controller (WholeBodyController, DESIGN.md §5): joint PD gains per
+/// joint type for swing legs, stance legs and the safe mode, the feedback-gain option, the
+/// policy validity rules, the stance/swing transition time and the torque limit.
+///
+/// An aggregate with documented defaults (the values of config/anymal_c/wbc.yaml);
+/// loadWbcSettings() reads it strictly: in the YAML every key is required, an unknown key, a
+/// value of the wrong type or an out-of-range value is a ConfigError naming the file and the key.
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+
+#include "legged_nmpc/common/config.h"
+
+namespace legged_nmpc {
+
+/// Diagonal joint PD gains per joint type, each vector ordered (HAA, HFE, KFE) and applied to
+/// all legs alike.
+struct JointPdGains {
+  Eigen::Vector3d kp = Eigen::Vector3d::Zero();  ///< N·m/rad, >= 0
+  Eigen::Vector3d kd = Eigen::Vector3d::Zero();  ///< N·m·s/rad, >= 0
+};
+
+/// What the controller does when it has no usable policy (stale, invalid, non-finite).
+struct WbcSafeModeSettings {
+  /// PD around the held posture. Stiffer than the stance PD: without a plan it alone holds the
+  /// robot up (on top of the gravity feed-forward m·g / n per foot).
+  JointPdGains gains{Eigen::Vector3d(100.0, 100.0, 100.0), Eigen::Vector3d(3.0, 3.0, 3.0)};
+  /// The held posture starts at the joint positions measured when the safe mode is entered (no
+  /// torque jump) and moves linearly to the default standing posture (robot.yaml) in this
+  /// time (s, >= 0; 0 = jump to the default posture at once).
+  double blend_time = 1.0;
+};
+
+/// Settings of WholeBodyController. Defaults = config/anymal_c/wbc.yaml.
+struct WbcSettings {
+  /// Swing legs (paper eq. 12): PD on the planned joint positions and velocities. Stiff enough
+  /// to follow the swing trajectory of a ~2 kg leg at 1 kHz with an explicit Euler simulator.
+  JointPdGains swing{Eigen::Vector3d(300.0, 300.0, 300.0), Eigen::Vector3d(8.0, 8.0, 8.0)};
+  /// Stance legs: a low-gain PD on the planned joints on top of the force feed-forward. With
+  /// the feet on the ground it acts as a soft spring-damper on the base pose (MuJoCo has no
+  /// joint damping and eq. 11 alone leaves the closed chains undamped and the base unregulated).
+  JointPdGains stance{Eigen::Vector3d(40.0, 40.0, 40.0), Eigen::Vector3d(2.0, 2.0, 2.0)};
+  /// u = u* + K (s_measured − s*) with the policy's gains (true), or u = u* (false).
+  bool use_feedback_gains = false;
+  /// The policy may be used this long before its first and after its last node (s, >= 0);
+  /// beyond that it is stale and the safe mode takes over.
+  double policy_validity = 0.05;
+  /// The policy is also stale once t − t_0 exceeds this (s, > 0): an MPC that stopped updating
+  /// should not be trusted for its whole 1 s horizon.
+  double max_policy_age = 0.25;
+  /// Time (s, >= 0) over which a leg's stance weight ramps between swing (0) and stance (1)
+  /// when its effective contact changes, so that torques do not jump; 0 = switch at once.
+  double transition_time = 0.01;
+  /// Add the joint rows of the bias forces b(q, v) (gravity, Coriolis, centrifugal; RNEA at the
+  /// measured state) as feed-forward on every leg.
+  bool leg_dynamics_feedforward = true;
+  /// Use measured contacts (when compute() is given them): a planned-stance foot that has no
+  /// measured contact (late touchdown) gets the swing law instead of a force it cannot produce.
+  bool use_measured_contacts = true;
+  WbcSafeModeSettings safe_mode;
+  /// Symmetric torque limit (N·m, > 0) for every joint; nullopt = the URDF effort limits.
+  std::optional<double> torque_limit;
+};
+
+/// Throws std::invalid_argument naming the field if a value is out of range (negative gains,
+/// negative times, a non-positive torque limit, non-finite numbers).
+void validateWbcSettings(const WbcSettings& settings);
+
+/// Reads WbcSettings from a YAML map with ALL of these keys:
+///   swing: {kp: [HAA, HFE, KFE], kd: [..]},  stance: {kp, kd},  use_feedback_gains: bool,
+///   policy_validity: s,  max_policy_age: s,  transition_time: s,
+///   leg_dynamics_feedforward: bool,  use_measured_contacts: bool,
+///   safe_mode: {kp, kd, blend_time},  torque_limit: urdf | N·m.
+/// Missing, unknown or malformed keys throw ConfigError naming the file and the key.
+WbcSettings loadWbcSettings(const ConfigNode& node);
+
+/// loadWbcSettings(ConfigNode::loadFile(path)).
+WbcSettings loadWbcSettings(const std::string& path);
+
+}  // namespace legged_nmpc
