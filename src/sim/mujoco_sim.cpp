@@ -114,6 +114,8 @@ MujocoSim::MujocoSim(const std::string& scene_xml, const SimSettings& settings)
 }
 
 MujocoSim::~MujocoSim() = default;
+MujocoSim::MujocoSim(MujocoSim&&) noexcept = default;
+MujocoSim& MujocoSim::operator=(MujocoSim&&) noexcept = default;
 
 void MujocoSim::findNames(const std::string& file) {
   const mjModel* m = model_.get();

@@ -106,6 +106,10 @@ TEST(MujocoSim, JointAndActuatorOrderIsLegOrderByName) {
   EXPECT_EQ(sim.torqueUpperLimits(), Vector12::Constant(80.0));
   EXPECT_EQ(sim.torqueLowerLimits(), Vector12::Constant(-80.0));
   EXPECT_NEAR(sim.totalMass(), 52.13485, 1e-9);
+  // Movable: the moved-to simulator carries on.
+  MujocoSim moved(std::move(sim));
+  EXPECT_EQ(moved.step(Vector12::Zero()), SimStatus::kOk);
+  EXPECT_EQ(moved.stepCount(), 2);
 }
 
 TEST(MujocoSim, MissingSceneNamesTheFile) {
@@ -198,6 +202,23 @@ TEST(MujocoSim, NonFiniteTorqueIsNotAppliedAndReported) {
   // The next valid command is applied again.
   EXPECT_EQ(a.step(standingPd(a)), SimStatus::kOk);
   EXPECT_STREQ(to_string(SimStatus::kNonFiniteTorque), "non_finite_torque");
+}
+
+// MuJoCo resets its data when the state diverges (|qvel| > 1e10 here); step() must say so
+// instead of silently continuing from the reference configuration.
+TEST(MujocoSim, DivergedStateIsReportedAsUnstable) {
+  MujocoSim sim(kScenePath, defaultSettings());
+  Vector18 q = Vector18::Zero(), v = Vector18::Zero();
+  q(2) = 1.0;
+  q.tail<12>() = defaultJoints();
+  v(8) = 1e12;
+  sim.reset(q, v);
+  EXPECT_EQ(sim.step(Vector12::Zero()), SimStatus::kUnstable);
+  EXPECT_EQ(sim.lastStatus(), SimStatus::kUnstable);
+  EXPECT_TRUE(sim.state().v.allFinite());
+  EXPECT_STREQ(to_string(SimStatus::kUnstable), "unstable");
+  // Stepping on from MuJoCo's reset state is well defined again.
+  EXPECT_EQ(sim.step(Vector12::Zero()), SimStatus::kOk);
 }
 
 TEST(MujocoSim, TorqueSaturatesAtTheMotorLimit) {

@@ -25,7 +25,7 @@
 /// The header does not need MuJoCo's headers; mujocoModel()/mujocoData() give tools and tests
 /// the raw MuJoCo objects (include <mujoco/mujoco.h> to use them).
 ///
-/// Hot-loop methods (step, readouts, applyPush) allocate nothing. The class is not copyable.
+/// Hot-loop methods (step, readouts, applyPush) allocate nothing. Movable, not copyable.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -49,7 +49,9 @@ namespace legged_nmpc {
 enum class SimStatus {
   kOk,               ///< the torque was applied and the step is finite
   kNonFiniteTorque,  ///< tau had a NaN/inf entry: a ZERO torque vector was used instead
-  kUnstable,         ///< MuJoCo detected a non-finite state/acceleration and reset its data
+  /// MuJoCo detected a non-finite or huge state/acceleration and reset its data: the state is
+  /// then the MJCF's qpos0 at rest and time 0. A closed loop should stop (the robot "fell").
+  kUnstable,
 };
 
 /// "ok", "non_finite_torque", "unstable".
@@ -123,6 +125,8 @@ class MujocoSim {
   ~MujocoSim();
   MujocoSim(const MujocoSim&) = delete;
   MujocoSim& operator=(const MujocoSim&) = delete;
+  MujocoSim(MujocoSim&&) noexcept;
+  MujocoSim& operator=(MujocoSim&&) noexcept;
 
   // ------------------------------------------------------------------------------ lifecycle
   /// Base height (m) at which, level and with joints @p q_joints (12), the lowest foot sphere
