@@ -352,6 +352,13 @@ TEST(MujocoSim, StandsUnderJointPdWithTheWeightOnFourFeet) {
     EXPECT_TRUE(sim.sensors().foot_contact[leg]) << kLegs[leg];
     // Each foot carries a share of the weight and pushes the robot up.
     EXPECT_GT(sim.contacts().f_W[leg].z(), 0.15 * weight) << kLegs[leg];
+    // Independent oracle for the per-leg force mapping: MuJoCo's touch sensor of that foot
+    // (normal force inside the site volume; the floor normal is +z).
+    const int touch = mj_name2id(m, mjOBJ_SENSOR, (kLegs[leg] + "_FOOT_touch").c_str());
+    ASSERT_GE(touch, 0);
+    EXPECT_NEAR(sim.contacts().f_W[leg].z(), sim.mujocoData()->sensordata[m->sensor_adr[touch]],
+                1e-9 * weight)
+        << kLegs[leg];
   }
   const Eigen::Vector3d f = totalFootForce(sim);
   EXPECT_NEAR(f.z(), weight, 0.02 * weight);
@@ -395,6 +402,10 @@ TEST(MujocoSim, PushChangesMomentumByTheImpulse) {
     }
   }
   ASSERT_EQ(pushed.contacts().non_foot_contacts + twin.contacts().non_foot_contacts, 0);
+  for (int leg = 0; leg < 4; ++leg) {
+    EXPECT_FALSE(pushed.contacts().foot_in_contact[leg]);
+    EXPECT_EQ(pushed.contacts().f_W[leg], Eigen::Vector3d::Zero());
+  }
   EXPECT_EQ(pushed.pushStepsRemaining(), 0);
   for (int k = 0; k < 6; ++k) EXPECT_EQ(pushed.mujocoData()->xfrc_applied[6 * base + k], 0.0);
   const Eigen::Vector3d dP = pushed.totalMass() * (pushed.comVelocity() - twin.comVelocity());

@@ -146,7 +146,8 @@ class MujocoSim {
   /// limits (torqueLimits()) and delayed by settings.actuation_delay_steps. A tau with any
   /// NaN/inf entry is not applied: the zero vector is used in its place (so a bad controller
   /// output never reaches the robot, and the robot goes limp rather than holding a stale
-  /// torque) and the status says so. Throws std::invalid_argument only if tau.size() != 12.
+  /// torque) and the status says so; with an actuation delay that zero command is applied d
+  /// steps later, like any other. Throws std::invalid_argument only if tau.size() != 12.
   SimStatus step(const Eigen::Ref<const Eigen::VectorXd>& tau);
 
   // ---------------------------------------------------------------------------------- knobs
