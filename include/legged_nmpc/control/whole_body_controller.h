@@ -1,0 +1,418 @@
+#pragma once
+/// @file whole_body_controller.h
+/// The whole-body controller (DESIGN.md §5, paper §2.5): turns the MPC's Policy into the 12
+/// joint torques, at the simulator/robot rate (1 kHz). Coordinates as in DESIGN.md §2:
+/// q = [p_WB, θ_WB ZYX, q_j] (18), v = [v_WB world, ω_WB world, v_j] (18).
+///
+/// ## Control law
+/// The paper's law is, per leg i, eq. (11) in stance and eq. (12) in swing:
+///     stance: τ_i = J_iᵀ Rᵀ f_i,      swing: τ_i = K_p (q*_i − q_i) + K_d (v*_i − v_i).
+/// What this controller computes instead, and why:
+///  1. Sign and frame (ERRATA 8). f_i is the force of the ground ON the robot, in world
+///     coordinates, and J_leg,i the foot's translational Jacobian w.r.t. the leg's joints, also
+///     in world coordinates (so no R). The joint rows of the floating-base dynamics
+///     M v̇ + b = Sᵀτ + Σ J_iᵀ f_i give τ = −J_leg,iᵀ f_i for the force alone: the minus sign
+///     is checked in MuJoCo by the tests (a squeeze of the feet comes out as a squeeze).
+///  2. Leg dynamics. Both stance and swing legs get the joint rows of b(q, v) (RNEA at the
+///     measured state: gravity, Coriolis and centrifugal forces of the legs, including those
+///     caused by the base motion). With v̇ = 0 this is exactly the joint rows of the full
+///     inverse dynamics τ = [M v̇ + b − Σ J_iᵀ f_i]_joints, i.e. the per-leg form is not an
+///     approximation of the full one except for the acceleration term. The acceleration term is
+///     left out: the policy holds v_j piecewise constant (zero-order hold, policy.h), so its
+///     derivative is a train of impulses, and the base acceleration of a trot moves ~2 kg legs
+///     by a few N·m at most.
+///  3. Stance PD. A low-gain PD on the planned joints (settings.stance) is added on stance
+///     legs. With the feet on the ground the leg PDs act as a spring-damper on the base pose:
+///     the only regulation of the base when the MPC feedback gains are off, and the only
+///     damping of the closed kinematic chains (MuJoCo models no joint damping). Without it a
+///     constant standing plan drifts: any model error in m·g / 4 integrates into base motion.
+///  4. Feedback gains (optional, settings.use_feedback_gains): u = u* + K (s_meas − s*) with the
+///     measured centroidal state s_meas = [h/m from A(q) v, p_WB, θ_WB, q_j] (the OCP's state,
+///     state_input_layout.h; angle errors wrapped to (−π, π]). Both the forces and the planned
+///     joint velocities then come from u.
+///  5. Contact mismatch (when compute() is given measured contacts and
+///     settings.use_measured_contacts): a planned-stance foot without measured contact (late
+///     touchdown) cannot produce a force, so it gets the swing law on the planned joints, which
+///     keeps moving it towards the planned foothold. A planned-swing foot that touches early
+///     keeps the swing law: its planned force is zero anyway (OCP swing constraint).
+///  6. Transitions. Each leg has a stance weight w ∈ [0, 1] that ramps linearly over
+///     settings.transition_time towards 1 (effective stance) or 0 (swing); the torque is
+///     τ_i = b_i − w J_leg,iᵀ f_i + K_p(w) (q*_i − q_i) + K_d(w) (v*_i − v_i) with the gains
+///     interpolated between the stance and swing gains. At touchdown the planned force fades in
+///     (a real contact force also builds up over a few ms); at lift-off the plan's force is
+///     already zero, and only the gains ramp.
+///  7. Saturation at the URDF effort limit (or settings.torque_limit); saturated joints are
+///     counted (info()).
+///
+/// ## Safe mode
+/// When the policy is invalid (not filled, inconsistent sizes, non-finite numbers), stale
+/// (t outside [t_0 − validity, t_N + validity] or t − t_0 > max_policy_age), or the measured
+/// state is not finite, compute() returns a status other than kOk and holds a posture:
+///     τ = b_j − Σ_{feet in contact} J_leg,iᵀ (m g / n) e_z + K_p (q_ref − q_j) − K_d v_j,
+/// q_ref moving linearly from the joints measured on entry to the default posture (robot.yaml)
+/// in safe_mode.blend_time. Feet in contact: the measured ones if given, else all four. With a
+/// non-finite base state but finite joints the same law runs with a level base at rest (the
+/// leg gravity then is only approximate); with non-finite joints the last finite torque is held.
+///
+/// compute() allocates nothing and never throws except for arguments of the wrong size (a
+/// programming error, std::invalid_argument naming expected vs. got).
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "legged_nmpc/common/check.h"
+#include "legged_nmpc/control/wbc_settings.h"
+#include "legged_nmpc/model/centroidal.h"
+#include "legged_nmpc/model/kinematics.h"
+#include "legged_nmpc/model/leg_frames.h"
+#include "legged_nmpc/model/rnea.h"
+#include "legged_nmpc/model/robot_data.h"
+#include "legged_nmpc/model/robot_model.h"
+#include "legged_nmpc/mpc/policy.h"
+#include "legged_nmpc/ocp/contact_flags.h"
+#include "legged_nmpc/ocp/state_input_layout.h"
+
+namespace legged_nmpc {
+
+/// The 12 joint torques (N·m), leg order LF, RF, LH, RH × HAA, HFE, KFE.
+using JointTorques = Eigen::Matrix<double, kNumJoints, 1>;
+
+/// Outcome of WholeBodyController::compute(). Everything but kOk means safe mode.
+enum class WbcStatus {
+  kOk,               ///< the policy was tracked
+  kPolicyStale,      ///< t is outside the policy's validity window: safe mode
+  kPolicyInvalid,    ///< the policy is not valid / inconsistent / not finite: safe mode
+  kNonFiniteInput,   ///< t, q or v has a NaN/inf entry: safe mode (see the file comment)
+};
+
+/// "ok", "policy_stale", "policy_invalid", "non_finite_input".
+inline const char* to_string(WbcStatus status) {
+  switch (status) {
+    case WbcStatus::kOk: return "ok";
+    case WbcStatus::kPolicyStale: return "policy_stale";
+    case WbcStatus::kPolicyInvalid: return "policy_invalid";
+    case WbcStatus::kNonFiniteInput: return "non_finite_input";
+  }
+  return "unknown";
+}
+
+/// True for every status in which the controller held a posture instead of the policy.
+inline bool isSafeMode(WbcStatus status) { return status != WbcStatus::kOk; }
+
+/// What the last compute() did (for logs, tests and the runner's metrics).
+struct WbcInfo {
+  WbcStatus status = WbcStatus::kOk;
+  PolicySample sample;                 ///< policy sample of the last call that tracked it
+  InputVector u = InputVector::Zero();  ///< input used: u* (+ K Δs with feedback gains)
+  StateVector s_measured = StateVector::Zero();  ///< measured centroidal state (feedback only)
+  std::array<double, kNumLegs> stance_weight{};  ///< per leg, w ∈ [0, 1] (1 = stance)
+  ContactFlags planned_contacts;       ///< contact flags of the policy at t
+  ContactFlags effective_contacts;     ///< planned and (if used) measured
+  JointTorques tau_unsaturated = JointTorques::Zero();  ///< before saturation (N·m)
+  int saturated_joints = 0;            ///< joints saturated in the last call (0..12)
+  long calls = 0;                      ///< compute() calls since construction / reset()
+  long saturated_samples = 0;          ///< sum of saturated_joints over those calls
+  long safe_mode_calls = 0;            ///< calls that returned a safe-mode status
+  /// Fraction of joint samples that were saturated since construction / reset() (0 if none).
+  double saturationFraction() const {
+    return calls > 0 ? static_cast<double>(saturated_samples) / (kNumJoints * calls) : 0.0;
+  }
+};
+
+/// Policy + measured state → joint torques (see the file comment for the law).
+class WholeBodyController {
+ public:
+  using Vector12 = Eigen::Matrix<double, kNumJoints, 1>;
+
+  /// Allocates every buffer. Throws std::invalid_argument if the model is not a 4-leg, 12-joint
+  /// robot, if legs.default_joint_positions does not have 12 entries, or if the settings are out
+  /// of range (validateWbcSettings).
+  WholeBodyController(const RobotModel& model, const LegFrames& legs, const WbcSettings& settings)
+      : model_(model), settings_(settings), data_(model) {
+    if (model.nj() != kNumJoints || model.numLegs() != kNumLegs) {
+      throw std::invalid_argument(
+          "WholeBodyController: the model has " + std::to_string(model.numLegs()) + " legs and " +
+          std::to_string(model.nj()) + " joints, expected " + std::to_string(kNumLegs) + " and " +
+          std::to_string(kNumJoints) + " (model " + model.source() + ")");
+    }
+    checkSize("legs.default_joint_positions", legs.default_joint_positions.size(), kNumJoints,
+              "the standing posture of robot.yaml, 12 joints in leg order");
+    validateWbcSettings(settings);
+    q_default_ = legs.default_joint_positions;
+    for (int j = 0; j < kNumJoints; ++j) {
+      tau_limit_(j) = settings.torque_limit ? *settings.torque_limit
+                                            : model.jointEffortLimit()(j);
+      if (!(tau_limit_(j) > 0.0)) {
+        throw std::invalid_argument("WholeBodyController: joint " + model.jointNames()[j] +
+                                    " has no positive effort limit in " + model.source() +
+                                    "; set torque_limit in the WBC settings");
+      }
+    }
+    q_ws_ = Eigen::VectorXd::Zero(model.nq());
+    v_ws_ = Eigen::VectorXd::Zero(model.nv());
+    reset();
+  }
+
+  /// Torques @p tau (12) for the policy at time @p t (s) and the measured state @p q (18),
+  /// @p v (18); contacts are taken from the plan. Allocation-free; throws
+  /// std::invalid_argument only for wrong sizes or a null @p tau.
+  WbcStatus compute(const Policy& policy, double t, const Eigen::VectorXd& q,
+                    const Eigen::VectorXd& v, JointTorques* tau) {
+    return computeImpl(policy, t, q, v, nullptr, tau);
+  }
+  /// As above, with the measured foot contacts (e.g. from contact sensors or the estimator),
+  /// used for late touchdowns and for the safe mode's force feed-forward.
+  WbcStatus compute(const Policy& policy, double t, const Eigen::VectorXd& q,
+                    const Eigen::VectorXd& v, ContactFlags measured_contacts, JointTorques* tau) {
+    return computeImpl(policy, t, q, v, &measured_contacts, tau);
+  }
+
+  /// Forgets the stance-weight ramps, the safe-mode posture, the held torque and the counters.
+  void reset() {
+    info_ = WbcInfo{};
+    safe_active_ = false;
+    weights_initialized_ = false;
+    has_last_time_ = false;
+    last_tau_.setZero();
+    safe_alpha_ = 0.0;
+    for (double& w : weight_) w = 0.0;
+  }
+
+  const WbcInfo& info() const { return info_; }
+  const WbcSettings& settings() const { return settings_; }
+  /// Symmetric torque limits per joint (12, N·m).
+  const Vector12& torqueLimits() const { return tau_limit_; }
+  /// True while the safe mode holds a posture.
+  bool inSafeMode() const { return safe_active_; }
+
+  /// The OCP state s (24) measured at @p q (18), @p v (18): [h/m (6) with h = A(q) v,
+  /// p_WB, θ_WB, q_j]. Allocation-free (uses the controller's workspace).
+  const StateVector& measuredState(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+    checkArguments(q, v);
+    computeMeasuredState(q, v);
+    return s_meas_;
+  }
+
+ private:
+  void checkArguments(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const {
+    checkSize("q", q.size(), model_.nq(),
+              "q = [p_WB (3), theta_WB ZYX (3), q_j (12, leg order)], 18 entries");
+    checkSize("v", v.size(), model_.nv(),
+              "v = [v_WB world (3), omega_WB world (3), v_j (12)], 18 entries");
+  }
+
+  void computeMeasuredState(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+    const Vector6Tpl<double>& h = centroidalMomentum(model_, data_, q, v);
+    const double m = model_.totalMass();
+    s_meas_.segment<3>(state_index::kComVelocity) = h.head<3>() / m;
+    s_meas_.segment<3>(state_index::kAngularMomentum) = h.tail<3>() / m;
+    s_meas_.segment<3>(state_index::kBasePosition) = q.head<3>();
+    s_meas_.segment<3>(state_index::kBaseOrientation) = q.segment<3>(3);
+    s_meas_.segment<kNumJoints>(state_index::kJointPositions) = q.tail<kNumJoints>();
+  }
+
+  // kOk, or why the policy cannot be used at t.
+  WbcStatus checkPolicy(const Policy& policy, double t) const {
+    const int n = policy.horizon();
+    if (!policy.valid || n < 1 || policy.times.size() != static_cast<std::size_t>(n) + 1 ||
+        policy.states.size() != static_cast<std::size_t>(n) + 1 ||
+        policy.gains.size() != static_cast<std::size_t>(n) ||
+        policy.contacts.size() != static_cast<std::size_t>(n)) {
+      return WbcStatus::kPolicyInvalid;
+    }
+    const double t0 = policy.startTime(), tN = policy.endTime();
+    if (!std::isfinite(t0) || !std::isfinite(tN) || !(tN > t0)) return WbcStatus::kPolicyInvalid;
+    if (t < t0 - settings_.policy_validity || t > tN + settings_.policy_validity ||
+        t - t0 > settings_.max_policy_age) {
+      return WbcStatus::kPolicyStale;
+    }
+    return WbcStatus::kOk;
+  }
+
+  // b_j (joint rows of b(q, v)) into b_j_ and the leg Jacobians into data_.J_leg.
+  void computeLegDynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+    footJacobians(model_, data_, q);
+    if (settings_.leg_dynamics_feedforward) {
+      b_j_ = nonLinearEffects(model_, data_, q, v).tail<kNumJoints>();
+    } else {
+      b_j_.setZero();
+    }
+  }
+
+  // The tracking law (file comment, items 1–6) into tau_raw_. False if the sample is not finite.
+  bool trackPolicy(const Policy& policy, double t, const Eigen::VectorXd& q,
+                   const Eigen::VectorXd& v, const ContactFlags* measured, double dt) {
+    policy.evaluate(t, &info_.sample);
+    const PolicySample& sample = info_.sample;
+    if (!sample.x.allFinite() || !sample.u.allFinite()) return false;
+    info_.u = sample.u;
+    if (settings_.use_feedback_gains) {
+      if (sample.K == nullptr || !sample.K->allFinite()) return false;
+      computeMeasuredState(q, v);
+      info_.s_measured = s_meas_;
+      ds_ = s_meas_ - sample.x;
+      for (int k = 0; k < 3; ++k) {
+        double& e = ds_(state_index::kBaseOrientation + k);
+        e = std::remainder(e, 2.0 * M_PI);  // the same attitude, the short way round
+      }
+      info_.u.noalias() += (*sample.K) * ds_;
+    }
+    computeLegDynamics(q, v);
+    info_.planned_contacts = sample.contacts;
+    const bool use_measured = measured != nullptr && settings_.use_measured_contacts;
+    ContactFlags effective = sample.contacts;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      if (use_measured && !measured->inContact(leg)) effective.setContact(leg, false);
+    }
+    info_.effective_contacts = effective;
+    const double step = settings_.transition_time > 0.0 && dt >= 0.0
+                            ? dt / settings_.transition_time
+                            : 1.0;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const double target = effective.inContact(leg) ? 1.0 : 0.0;
+      double& w = weight_[leg];
+      w = weights_initialized_ ? w + std::clamp(target - w, -step, step) : target;
+      info_.stance_weight[leg] = w;
+      const int j0 = kJointsPerLeg * leg;
+      const Eigen::Vector3d f_W = info_.u.segment<3>(input_index::contactForce(leg));
+      const Eigen::Vector3d q_plan = sample.x.segment<3>(state_index::jointPositions(leg));
+      const Eigen::Vector3d v_plan = info_.u.segment<3>(input_index::jointVelocities(leg));
+      const Eigen::Vector3d kp = w * settings_.stance.kp + (1.0 - w) * settings_.swing.kp;
+      const Eigen::Vector3d kd = w * settings_.stance.kd + (1.0 - w) * settings_.swing.kd;
+      // ERRATA 8: f is the force ON the robot, so the joints must apply −J_legᵀ f.
+      tau_raw_.segment<3>(j0) =
+          b_j_.segment<3>(j0) - w * (legJacobian(data_, leg).transpose() * f_W) +
+          kp.cwiseProduct(q_plan - q.segment<3>(6 + j0)) +
+          kd.cwiseProduct(v_plan - v.segment<3>(6 + j0));
+    }
+    weights_initialized_ = true;
+    return tau_raw_.allFinite();
+  }
+
+  // The safe-mode posture law (file comment) into tau_raw_; q, v must be finite.
+  void holdPosture(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                   const ContactFlags* measured) {
+    if (!safe_active_) {
+      safe_active_ = true;
+      safe_enter_time_ = std::isfinite(t) ? t : 0.0;
+      q_hold_ = q.tail<kNumJoints>();
+      safe_alpha_ = 0.0;
+    }
+    if (std::isfinite(t)) {
+      safe_alpha_ = settings_.safe_mode.blend_time > 0.0
+                        ? std::clamp((t - safe_enter_time_) / settings_.safe_mode.blend_time,
+                                     0.0, 1.0)
+                        : 1.0;
+    }
+    computeLegDynamics(q, v);
+    const bool use_measured = measured != nullptr && settings_.use_measured_contacts;
+    const ContactFlags feet = use_measured ? *measured : ContactFlags::stance();
+    const int n = feet.numStance();
+    const Eigen::Vector3d f_W(0.0, 0.0, n > 0 ? model_.totalMass() * kGravity / n : 0.0);
+    const JointPdGains& g = settings_.safe_mode.gains;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const int j0 = kJointsPerLeg * leg;
+      const Eigen::Vector3d q_ref =
+          q_hold_.segment<3>(j0) + safe_alpha_ * (q_default_.segment<3>(j0) - q_hold_.segment<3>(j0));
+      Eigen::Vector3d tau_leg = b_j_.segment<3>(j0) +
+                                g.kp.cwiseProduct(q_ref - q.segment<3>(6 + j0)) -
+                                g.kd.cwiseProduct(v.segment<3>(6 + j0));
+      if (feet.inContact(leg)) tau_leg -= legJacobian(data_, leg).transpose() * f_W;
+      tau_raw_.segment<3>(j0) = tau_leg;
+      weight_[leg] = feet.inContact(leg) ? 1.0 : 0.0;
+      info_.stance_weight[leg] = weight_[leg];
+    }
+    info_.effective_contacts = feet;
+    weights_initialized_ = false;  // the tracking law restarts its ramps from its own targets
+  }
+
+  WbcStatus computeImpl(const Policy& policy, double t, const Eigen::VectorXd& q,
+                        const Eigen::VectorXd& v, const ContactFlags* measured,
+                        JointTorques* tau) {
+    checkArguments(q, v);
+    if (tau == nullptr) throw std::invalid_argument("WholeBodyController::compute: tau is null");
+    ++info_.calls;
+    double dt = -1.0;  // < 0: no usable previous call, ramps restart
+    if (std::isfinite(t)) {
+      if (has_last_time_ && t >= last_time_ && t - last_time_ <= kMaxRampStep) dt = t - last_time_;
+      last_time_ = t;
+      has_last_time_ = true;
+    }
+
+    WbcStatus status = WbcStatus::kOk;
+    const bool joints_finite = q.tail<kNumJoints>().allFinite() && v.tail<kNumJoints>().allFinite();
+    if (!std::isfinite(t) || !joints_finite || !q.head<6>().allFinite() ||
+        !v.head<6>().allFinite()) {
+      status = WbcStatus::kNonFiniteInput;
+      if (joints_finite) {
+        // Level base at rest: the leg gravity is then only approximate, the PD does the rest.
+        q_ws_.head<6>().setZero();
+        q_ws_.tail<kNumJoints>() = q.tail<kNumJoints>();
+        v_ws_.head<6>().setZero();
+        v_ws_.tail<kNumJoints>() = v.tail<kNumJoints>();
+        holdPosture(t, q_ws_, v_ws_, measured);
+      } else {
+        tau_raw_ = last_tau_;  // nothing measured to act on: hold the last finite command
+      }
+    } else {
+      status = checkPolicy(policy, t);
+      if (status == WbcStatus::kOk && !trackPolicy(policy, t, q, v, measured, dt)) {
+        status = WbcStatus::kPolicyInvalid;
+      }
+      if (status == WbcStatus::kOk) {
+        safe_active_ = false;
+      } else {
+        holdPosture(t, q, v, measured);
+      }
+    }
+    if (!tau_raw_.allFinite()) tau_raw_ = last_tau_;  // defensive: never emit a NaN
+
+    // Saturation at the effort limits.
+    int saturated = 0;
+    for (int j = 0; j < kNumJoints; ++j) {
+      const double limit = tau_limit_(j);
+      if (std::abs(tau_raw_(j)) > limit) ++saturated;
+      (*tau)(j) = std::clamp(tau_raw_(j), -limit, limit);
+    }
+    last_tau_ = *tau;
+    info_.status = status;
+    info_.tau_unsaturated = tau_raw_;
+    info_.saturated_joints = saturated;
+    info_.saturated_samples += saturated;
+    if (isSafeMode(status)) ++info_.safe_mode_calls;
+    return status;
+  }
+
+  // A gap between two calls longer than this (s) restarts the stance-weight ramps.
+  static constexpr double kMaxRampStep = 0.1;
+
+  const RobotModel& model_;
+  WbcSettings settings_;
+  RobotData data_;
+  Vector12 q_default_ = Vector12::Zero();
+  Vector12 tau_limit_ = Vector12::Zero();
+
+  WbcInfo info_;
+  std::array<double, kNumLegs> weight_{};
+  bool weights_initialized_ = false;
+  bool has_last_time_ = false;
+  double last_time_ = 0.0;
+  bool safe_active_ = false;
+  double safe_enter_time_ = 0.0;
+  double safe_alpha_ = 0.0;
+  Vector12 q_hold_ = Vector12::Zero();
+
+  // Workspace.
+  StateVector s_meas_ = StateVector::Zero();
+  StateVector ds_ = StateVector::Zero();
+  Vector12 b_j_ = Vector12::Zero();
+  JointTorques tau_raw_ = JointTorques::Zero();
+  JointTorques last_tau_ = JointTorques::Zero();
+  Eigen::VectorXd q_ws_, v_ws_;
+};
+
+}  // namespace legged_nmpc
