@@ -6,6 +6,8 @@
 #include <umfpack.h>
 
 #include <Eigen/Sparse>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace legged_nmpc {
@@ -234,17 +236,29 @@ QpStatus SparseKktSolver::solve(const LqProblem& problem, LqSolution* solution) 
   return QpStatus::kSuccess;
 }
 
-QpStatus SparseKktSolver::solveWithGains(const LqProblem& problem, LqSolution* solution) {
+QpStatus SparseKktSolver::solveWithGains(const LqProblem& problem, LqSolution* solution,
+                                         const std::vector<int>& stages) {
   const QpStatus status = solve(problem, solution);
   if (status != QpStatus::kSuccess) return status;
   const LqDimensions& dims = impl_->dims;
   const int n_stages = dims.horizon();
+  for (int k : stages) {
+    if (k < 0 || k >= n_stages) {
+      throw std::invalid_argument("SparseKktSolver::solveWithGains: stage " + std::to_string(k) +
+                                  " outside [0, N = " + std::to_string(n_stages) + ")");
+    }
+  }
+  std::vector<int> all_stages;
+  if (stages.empty()) {
+    for (int k = 0; k < n_stages; ++k) all_stages.push_back(k);
+  }
+  const std::vector<int>& todo = stages.empty() ? all_stages : stages;
   solution->P[n_stages] = problem.terminal().Q;
   solution->p[n_stages] = problem.terminal().q;
   solution->value_constant[n_stages] = 0.0;
   KktSystem tail;
   Eigen::VectorXd rhs, z0, zi;
-  for (int k = 0; k < n_stages; ++k) {
+  for (int k : todo) {
     assemble(problem, k, &tail);
     UmfpackLu lu(tail.matrix);
     const int nv = tail.num_variables;

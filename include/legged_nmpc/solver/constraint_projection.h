@@ -191,8 +191,8 @@ class ConstraintProjection {
     St_T = Shat2.transpose();
     St_T.noalias() += Khat.transpose() * Rhat21.transpose();
     auto M = ps.M.topRows(nc);
-    M = Shat1;
-    M.noalias() += 0.5 * Rhat11 * Khat;
+    M.noalias() = Rhat11 * Khat;  // (no scalar factor inside the product: for nc = 1 Eigen's
+    M = Shat1 + 0.5 * M;          //  gemv path would copy a scaled operand to the heap)
     auto Qt = ps.H.block(m, m, nx, nx);
     Qt.triangularView<Eigen::Lower>() = stage.Q;
     Qt.triangularView<Eigen::Lower>() += Khat.transpose() * M;

@@ -188,8 +188,9 @@ class RiccatiSolver {
       g.noalias() += stage.S * sol.dx[k];
       g.noalias() += stage.B.transpose() * sol.lambda[k + 1];
       auto nu_k = sol.nu[k].head(nc);
-      nu_k.noalias() = -ps.Qu.leftCols(nc).transpose() * g;
+      nu_k.noalias() = ps.Qu.leftCols(nc).transpose() * g;
       ps.qr.topLeftCorner(nc, nc).triangularView<Eigen::Upper>().solveInPlace(nu_k);
+      nu_k = -nu_k;
       sol.nu[k].tail(sol.nu[k].size() - nc).setZero();
     }
     for (int k = 0; k < n_stages; ++k) {

@@ -19,6 +19,7 @@
 ///     value_constant_k = tail cost at dx_k = 0.
 
 #include <memory>
+#include <vector>
 
 #include "legged_nmpc/solver/lq_problem.h"
 #include "legged_nmpc/solver/lq_solution.h"
@@ -47,9 +48,11 @@ class SparseKktSolver {
   /// kNumericalFailure (non-finite data, singular KKT matrix). On failure the solution is zeroed.
   QpStatus solve(const LqProblem& problem, LqSolution* solution);
 
-  /// solve() plus K, k_ff, P, p and value_constant of every stage from tail problems (one
-  /// factorization and nx_k + 1 solves per stage: slow, for tests).
-  QpStatus solveWithGains(const LqProblem& problem, LqSolution* solution);
+  /// solve() plus K, k_ff, P, p and value_constant from tail problems (one factorization and
+  /// nx_k + 1 solves per stage: slow, for tests) for the stages in @p stages (empty: all
+  /// stages 0..N-1); the entries of other stages stay zero. P[N], p[N] are always set.
+  QpStatus solveWithGains(const LqProblem& problem, LqSolution* solution,
+                          const std::vector<int>& stages = {});
 
   /// Sizes of the last full-horizon KKT system.
   const SparseKktInfo& info() const { return info_; }

@@ -1,0 +1,437 @@
+#pragma once
+/// @file sqp_solver.h
+/// Gauss-Newton multiple-shooting SQP (paper §4.1, the Algorithm there and Algorithm 1) for a
+/// ShootingProblem.
+///
+/// Per iteration i, around the iterate (x, u) = (x_0..x_N, u_0..u_{N-1}):
+///   1. LQ approximation of every stage (parallel over nodes, one ShootingWorkspace per thread),
+///      with δx_0 = x̂ − x_0: the initial state enters as a constraint of the QP, it is not
+///      overwritten, so a full step (α = 1) makes x_0 = x̂ and a partial one moves it there.
+///   2. QP: equality projection (eqs. 24-25) + Riccati recursion + back-substitution
+///      (RiccatiSolver's three phases, timed separately).
+///   3. Filter line search, Algorithm 1 (filter_line_search.h), on the merit
+///        φ(x, u) = Σ_{k<N} l_k(x_k, u_k) + l_N(x_N),
+///        θ(x, u) = sqrt( ‖x̂ − x_0‖² + Σ_{k<N} Δt_k (‖F_k(x_k, u_k) − x_{k+1}‖² + ‖h_k(x_k, u_k)‖²) ),
+///      i.e. eq. (27) with each node's defects weighted by its own interval Δt_k (ERRATA 6; the
+///      nodes may be unevenly spaced) and the initial-state defect unweighted, as in the
+///      reference toolbox. The descent metric is ∇φᵀδ = Σ_k (q_kᵀδx_k + r_kᵀδu_k) + q_Nᵀδx_N
+///      from the LQ gradients (δx_0 included).
+///   4. Convergence (ERRATA 9), after an accepted step of length α:
+///        α·RMS(δ) < delta_tol                               → kConverged,
+///        |φ_{i+1} − φ_i| < cost_tol and θ_{i+1} < g_min     → kConverged,
+///      where RMS(δ) = sqrt((Σ_k ‖δx_k‖² + Σ_k ‖δu_k‖²) / ((N+1) nx + N nu)).
+///      If no step length is accepted: kConverged when the full QP step is already below
+///      delta_tol (nothing left to gain), otherwise kLineSearchFailed; either way the iterate is
+///      kept and solve() returns (as the reference toolbox does). After max_iterations steps
+///      without convergence: kMaxIterations.
+/// Iteration counting: see SqpResult::iterations (an LQ problem reports 2 — the exact step and
+/// the confirming zero step).
+///
+/// Guarantees: the constructor allocates everything (LQ problem, QP solver, trajectories,
+/// per-thread workspaces, thread pool). solve() checks the argument sizes (std::invalid_argument
+/// naming expected and actual size) and then neither throws nor allocates (after the first
+/// call, with verbose off); bad numbers end the solve with a status, and the returned
+/// trajectories are the last finite iterate (all zero if even the guess was not finite).
+/// Results do not depend on num_threads: every node is computed by a fixed thread into its own
+/// slot and all sums run serially in node order.
+
+#include <Eigen/Core>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "legged_nmpc/common/check.h"
+#include "legged_nmpc/common/thread_pool.h"
+#include "legged_nmpc/solver/filter_line_search.h"
+#include "legged_nmpc/solver/lq_problem.h"
+#include "legged_nmpc/solver/lq_solution.h"
+#include "legged_nmpc/solver/riccati_solver.h"
+#include "legged_nmpc/solver/shooting_problem.h"
+#include "legged_nmpc/solver/sqp_result.h"
+#include "legged_nmpc/solver/sqp_settings.h"
+
+namespace legged_nmpc {
+
+/// Multiple-shooting Gauss-Newton SQP with projection, Riccati and filter line search.
+class SqpSolver {
+ public:
+  /// Allocates everything for @p problem (which must outlive the solver; its dimensions and
+  /// horizon are read once here). Throws std::invalid_argument on invalid settings or problem
+  /// dimensions.
+  SqpSolver(const ShootingProblem& problem, const SqpSettings& settings = {})
+      : problem_(problem),
+        settings_((settings.validate(), settings)),
+        line_search_settings_(settings.lineSearch()),
+        n_(problem.horizon()),
+        nx_(problem.stateDim()),
+        nu_(problem.inputDim()),
+        nc_max_(problem.maxEqualityConstraints()),
+        dims_(LqDimensions::uniform(n_, nx_, nu_, nc_max_)),
+        lq_(dims_),
+        qp_(dims_),
+        solution_(dims_),
+        pool_(settings.num_threads) {
+    for (int t = 0; t < settings_.num_threads; ++t) {
+      workspaces_.push_back(problem_.makeWorkspace());
+      if (workspaces_.back() == nullptr) {
+        throw std::invalid_argument("SqpSolver: problem.makeWorkspace() returned null");
+      }
+    }
+    auto zeros = [](int count, int size) {
+      return std::vector<Eigen::VectorXd>(static_cast<std::size_t>(count),
+                                          Eigen::VectorXd::Zero(size));
+    };
+    x_ = zeros(n_ + 1, nx_);
+    x_trial_ = x_;
+    u_ = zeros(n_, nu_);
+    u_trial_ = u_;
+    x_hat_ = Eigen::VectorXd::Zero(nx_);
+    evaluation_.resize(static_cast<std::size_t>(n_ + 1));
+    evaluation_trial_.resize(static_cast<std::size_t>(n_ + 1));
+    ok_.assign(static_cast<std::size_t>(n_ + 1), 0);
+    dt_.assign(static_cast<std::size_t>(n_), 0.0);
+    result_.time.assign(static_cast<std::size_t>(n_ + 1), 0.0);
+    result_.x = x_;
+    result_.u = u_;
+    result_.K.assign(static_cast<std::size_t>(n_), Eigen::MatrixXd::Zero(nu_, nx_));
+    result_.lambda = zeros(n_ + 1, nx_);
+    result_.nu = zeros(n_, nc_max_);
+    result_.nc.assign(static_cast<std::size_t>(n_), 0);
+    result_.statistics.reserve(static_cast<std::size_t>(settings_.max_iterations));
+    num_variables_ = static_cast<double>((n_ + 1) * nx_ + n_ * nu_);
+  }
+
+  SqpSolver(const SqpSolver&) = delete;
+  SqpSolver& operator=(const SqpSolver&) = delete;
+
+  /// Solves the problem from the initial state @p x0 (nx) and the guess @p x_guess (N+1
+  /// states of size nx) and @p u_guess (N inputs of size nu). Returns a reference to the
+  /// solver's result (valid until the next solve; x_guess/u_guess may alias it, e.g. to
+  /// re-solve from the last solution). Throws std::invalid_argument on wrong sizes only.
+  const SqpResult& solve(const Eigen::VectorXd& x0, const std::vector<Eigen::VectorXd>& x_guess,
+                         const std::vector<Eigen::VectorXd>& u_guess) {
+    checkArguments(x0, x_guess, u_guess);
+    const auto solve_start = Clock::now();
+    result_.statistics.clear();
+    result_.iterations = 0;
+
+    bool finite = x0.allFinite();
+    for (const auto& x : x_guess) finite = finite && x.allFinite();
+    for (const auto& u : u_guess) finite = finite && u.allFinite();
+    for (int k = 0; k <= n_; ++k) {
+      result_.time[static_cast<std::size_t>(k)] = problem_.nodeTime(k);
+    }
+    for (int k = 0; k < n_; ++k) {
+      const double dt = result_.time[static_cast<std::size_t>(k) + 1] -
+                        result_.time[static_cast<std::size_t>(k)];
+      dt_[static_cast<std::size_t>(k)] = dt;
+      finite = finite && std::isfinite(dt) && dt > 0.0;
+    }
+    if (!finite) {
+      finishWithoutIterate();
+      result_.total_ms = millisecondsSince(solve_start);
+      return result_;
+    }
+    x_hat_ = x0;
+    for (int k = 0; k <= n_; ++k) x_[static_cast<std::size_t>(k)] = x_guess[static_cast<std::size_t>(k)];
+    for (int k = 0; k < n_; ++k) u_[static_cast<std::size_t>(k)] = u_guess[static_cast<std::size_t>(k)];
+
+    Merit merit{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+    SqpStatus status = SqpStatus::kMaxIterations;
+    QpStatus last_qp = QpStatus::kInvalidDimensions;  // "no QP solved yet"
+    for (int iteration = 0; iteration < settings_.max_iterations; ++iteration) {
+      SqpIterationStats stats;
+      const auto t0 = Clock::now();
+      const bool approximated = approximate(&merit);
+      const auto t1 = Clock::now();
+      if (!approximated) {
+        status = SqpStatus::kNumericalFailure;
+        break;
+      }
+      stats.cost = merit.cost;
+      stats.constraint_violation = merit.violation;
+      stats.lq_approximation_ms = milliseconds(t0, t1);
+
+      QpStatus qp = qp_.projectConstraints(lq_);
+      const auto t2 = Clock::now();
+      if (qp == QpStatus::kSuccess) {
+        qp = qp_.riccatiRecursion(lq_, &solution_);
+        if (hasSolution(qp)) {
+          const QpStatus recovered = qp_.recoverSolution(lq_, &solution_);
+          if (recovered != QpStatus::kSuccess) qp = recovered;
+        }
+      }
+      const auto t3 = Clock::now();
+      stats.projection_ms = milliseconds(t1, t2);
+      stats.riccati_ms = milliseconds(t2, t3);
+      stats.qp_status = qp;
+      last_qp = qp;
+      if (!hasSolution(qp)) {
+        stats.cost_after = merit.cost;
+        stats.constraint_violation_after = merit.violation;
+        stats.total_ms = milliseconds(t0, t3);
+        result_.statistics.push_back(stats);
+        print(iteration, stats);
+        status = qp == QpStatus::kNumericalFailure ? SqpStatus::kNumericalFailure
+                                                   : SqpStatus::kQpFailed;
+        break;
+      }
+
+      stats.directional_derivative = directionalDerivative();
+      stats.qp_step_rms = stepRms();
+      const FilterLineSearchResult ls = filterLineSearch(
+          line_search_settings_, merit, stats.directional_derivative, stats.qp_step_rms,
+          settings_.delta_tol, [this](double alpha, Merit* trial) {
+            return evaluateTrial(alpha, trial);
+          });
+      const auto t4 = Clock::now();
+      stats.line_search_ms = milliseconds(t3, t4);
+      stats.total_ms = milliseconds(t0, t4);
+      stats.line_search_trials = ls.trials;
+      stats.step_type = ls.type;
+      stats.alpha = ls.alpha;
+      stats.step_rms = ls.alpha * stats.qp_step_rms;
+      stats.cost_after = ls.merit.cost;
+      stats.constraint_violation_after = ls.merit.violation;
+      result_.statistics.push_back(stats);
+      print(iteration, stats);
+
+      if (!ls.accepted) {
+        // The iterate is kept. A QP step below the tolerance means it is already stationary.
+        status = stats.qp_step_rms < settings_.delta_tol ? SqpStatus::kConverged
+                                                         : SqpStatus::kLineSearchFailed;
+        break;
+      }
+      takeAcceptedTrialPoint();
+      const Merit previous = merit;
+      merit = ls.merit;
+      if (stats.step_rms < settings_.delta_tol ||
+          (std::abs(merit.cost - previous.cost) < settings_.cost_tol &&
+           merit.violation < settings_.g_min)) {
+        status = SqpStatus::kConverged;
+        break;
+      }
+    }
+    finish(status, merit, last_qp);
+    result_.total_ms = millisecondsSince(solve_start);
+    return result_;
+  }
+
+  /// The result of the last solve().
+  const SqpResult& result() const { return result_; }
+  /// Settings in use.
+  const SqpSettings& settings() const { return settings_; }
+  /// The problem being solved.
+  const ShootingProblem& problem() const { return problem_; }
+  /// The LQ approximation of the last iteration (diagnostics, tests).
+  const LqProblem& lqProblem() const { return lq_; }
+  /// Number of intervals N.
+  int horizon() const { return n_; }
+  /// State size nx.
+  int stateDim() const { return nx_; }
+  /// Input size nu.
+  int inputDim() const { return nu_; }
+  /// Threads used for the per-node work.
+  int numThreads() const { return pool_.numThreads(); }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+
+  static double milliseconds(Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double, std::milli>(b - a).count();
+  }
+  static double millisecondsSince(Clock::time_point a) { return milliseconds(a, Clock::now()); }
+
+  void checkArguments(const Eigen::VectorXd& x0, const std::vector<Eigen::VectorXd>& x_guess,
+                      const std::vector<Eigen::VectorXd>& u_guess) const {
+    checkSize("SqpSolver::solve: x0", static_cast<long>(x0.size()), nx_, "nx of the problem");
+    checkSize("SqpSolver::solve: x_guess", static_cast<long>(x_guess.size()), n_ + 1,
+              "N+1 state nodes");
+    checkSize("SqpSolver::solve: u_guess", static_cast<long>(u_guess.size()), n_,
+              "N inputs");
+    for (std::size_t k = 0; k < x_guess.size(); ++k) {
+      if (x_guess[k].size() != nx_) {
+        const std::string what = "SqpSolver::solve: x_guess[" + std::to_string(k) + "]";
+        checkSize(what.c_str(), static_cast<long>(x_guess[k].size()), nx_, "nx");
+      }
+    }
+    for (std::size_t k = 0; k < u_guess.size(); ++k) {
+      if (u_guess[k].size() != nu_) {
+        const std::string what = "SqpSolver::solve: u_guess[" + std::to_string(k) + "]";
+        checkSize(what.c_str(), static_cast<long>(u_guess[k].size()), nu_, "nu");
+      }
+    }
+  }
+
+  // θ and φ of per-node evaluations; x_first is the node-0 state they were evaluated at.
+  Merit merit(const std::vector<StageEvaluation>& eval, const Eigen::VectorXd& x_first) const {
+    Merit m;
+    double violation_sq = (x_hat_ - x_first).squaredNorm();
+    for (int k = 0; k < n_; ++k) {
+      const StageEvaluation& e = eval[static_cast<std::size_t>(k)];
+      m.cost += e.cost;
+      violation_sq += dt_[static_cast<std::size_t>(k)] * (e.dynamics_defect_sq + e.equality_sq);
+    }
+    m.cost += eval[static_cast<std::size_t>(n_)].cost;
+    m.violation = std::sqrt(violation_sq);
+    return m;
+  }
+
+  bool allOk() const {
+    bool ok = true;
+    for (const char c : ok_) ok = ok && c != 0;
+    return ok;
+  }
+
+  // LQ approximation of all stages around (x_, u_) into lq_; merit of the iterate.
+  bool approximate(Merit* merit_out) {
+    pool_.parallelFor(n_ + 1, [this](int begin, int end, int thread) {
+      ShootingWorkspace& ws = *workspaces_[static_cast<std::size_t>(thread)];
+      for (int k = begin; k < end; ++k) {
+        const auto i = static_cast<std::size_t>(k);
+        evaluation_[i] = StageEvaluation{};
+        const bool ok =
+            k < n_ ? problem_.approximateStage(k, x_[i], u_[i], x_[i + 1], ws, &lq_.stage(k),
+                                               &evaluation_[i])
+                   : problem_.approximateTerminal(x_[i], ws, &lq_.terminal(), &evaluation_[i]);
+        ok_[i] = ok ? 1 : 0;
+      }
+    });
+    lq_.dx0() = x_hat_ - x_[0];
+    if (!allOk()) return false;
+    *merit_out = merit(evaluation_, x_[0]);
+    return std::isfinite(merit_out->cost) && std::isfinite(merit_out->violation);
+  }
+
+  // Merit of (x_, u_) + alpha (dx, du) into x_trial_, u_trial_.
+  bool evaluateTrial(double alpha, Merit* trial) {
+    for (int k = 0; k <= n_; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      x_trial_[i] = x_[i] + alpha * solution_.dx[i];
+    }
+    for (int k = 0; k < n_; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      u_trial_[i] = u_[i] + alpha * solution_.du[i];
+    }
+    pool_.parallelFor(n_ + 1, [this](int begin, int end, int thread) {
+      ShootingWorkspace& ws = *workspaces_[static_cast<std::size_t>(thread)];
+      for (int k = begin; k < end; ++k) {
+        const auto i = static_cast<std::size_t>(k);
+        evaluation_trial_[i] = StageEvaluation{};
+        const bool ok = k < n_ ? problem_.evaluateStage(k, x_trial_[i], u_trial_[i],
+                                                        x_trial_[i + 1], ws, &evaluation_trial_[i])
+                               : problem_.evaluateTerminal(x_trial_[i], ws, &evaluation_trial_[i]);
+        ok_[i] = ok ? 1 : 0;
+      }
+    });
+    if (!allOk()) return false;
+    *trial = merit(evaluation_trial_, x_trial_[0]);
+    return std::isfinite(trial->cost) && std::isfinite(trial->violation);
+  }
+
+  // The line search returns as soon as a trial point is accepted, so the accepted point is the
+  // last one evaluated: adopt it (swapping buffers of equal sizes, no copy).
+  void takeAcceptedTrialPoint() {
+    std::swap(x_, x_trial_);
+    std::swap(u_, u_trial_);
+  }
+
+  double directionalDerivative() const {
+    double d = 0.0;
+    for (int k = 0; k < n_; ++k) {
+      const LqStage& s = lq_.stage(k);
+      d += s.q.dot(solution_.dx[static_cast<std::size_t>(k)]) +
+           s.r.dot(solution_.du[static_cast<std::size_t>(k)]);
+    }
+    return d + lq_.terminal().q.dot(solution_.dx[static_cast<std::size_t>(n_)]);
+  }
+
+  double stepRms() const {
+    double sum = 0.0;
+    for (const auto& v : solution_.dx) sum += v.squaredNorm();
+    for (const auto& v : solution_.du) sum += v.squaredNorm();
+    return std::sqrt(sum / num_variables_);
+  }
+
+  void finish(SqpStatus status, const Merit& merit, QpStatus last_qp) {
+    result_.status = status;
+    result_.iterations = static_cast<int>(result_.statistics.size());
+    result_.cost = merit.cost;
+    result_.constraint_violation = merit.violation;
+    for (int k = 0; k <= n_; ++k) result_.x[static_cast<std::size_t>(k)] = x_[static_cast<std::size_t>(k)];
+    for (int k = 0; k < n_; ++k) result_.u[static_cast<std::size_t>(k)] = u_[static_cast<std::size_t>(k)];
+    if (hasSolution(last_qp)) {
+      // Swapping hands the QP's buffers to the result without copying; the solver's buffers
+      // (same sizes) are overwritten by the next QP.
+      std::swap(result_.K, solution_.K);
+      std::swap(result_.lambda, solution_.lambda);
+      std::swap(result_.nu, solution_.nu);
+      std::copy(solution_.nc.begin(), solution_.nc.end(), result_.nc.begin());
+      if (!settings_.use_feedback_policy) {
+        for (auto& K : result_.K) K.setZero();
+      }
+    } else {
+      zeroMultipliers();
+    }
+  }
+
+  void zeroMultipliers() {
+    for (auto& K : result_.K) K.setZero();
+    for (auto& l : result_.lambda) l.setZero();
+    for (auto& v : result_.nu) v.setZero();
+    std::fill(result_.nc.begin(), result_.nc.end(), 0);
+  }
+
+  // Non-finite input: there is no finite iterate to return.
+  void finishWithoutIterate() {
+    result_.status = SqpStatus::kNumericalFailure;
+    result_.iterations = 0;
+    result_.cost = std::numeric_limits<double>::infinity();
+    result_.constraint_violation = std::numeric_limits<double>::infinity();
+    for (auto& x : result_.x) x.setZero();
+    for (auto& u : result_.u) u.setZero();
+    zeroMultipliers();
+  }
+
+  void print(int iteration, const SqpIterationStats& s) const {
+    if (!settings_.verbose) return;
+    if (iteration == 0) {
+      std::printf(
+          "%4s %13s %10s %11s %10s %8s %10s %14s %6s %6s %6s %6s %7s\n", "iter", "cost", "theta",
+          "dphi", "step_rms", "alpha", "type", "qp", "lq_ms", "prj_ms", "ric_ms", "ls_ms", "ms");
+    }
+    std::printf("%4d %13.6e %10.3e %11.3e %10.3e %8.5f %10s %14s %6.3f %6.3f %6.3f %6.3f %7.3f\n",
+                iteration + 1, s.cost, s.constraint_violation, s.directional_derivative,
+                s.step_rms, s.alpha, to_string(s.step_type), to_string(s.qp_status).c_str(),
+                s.lq_approximation_ms, s.projection_ms, s.riccati_ms, s.line_search_ms,
+                s.total_ms);
+  }
+
+  const ShootingProblem& problem_;
+  const SqpSettings settings_;
+  const FilterLineSearchSettings line_search_settings_;
+  const int n_, nx_, nu_, nc_max_;
+  const LqDimensions dims_;
+  LqProblem lq_;
+  RiccatiSolver qp_;
+  LqSolution solution_;
+  ThreadPool pool_;
+  std::vector<std::unique_ptr<ShootingWorkspace>> workspaces_;
+
+  std::vector<Eigen::VectorXd> x_, u_;              // current iterate
+  std::vector<Eigen::VectorXd> x_trial_, u_trial_;  // line-search trial point
+  Eigen::VectorXd x_hat_;                           // initial state of this solve
+  std::vector<StageEvaluation> evaluation_;         // per node, at the iterate
+  std::vector<StageEvaluation> evaluation_trial_;   // per node, at the trial point
+  std::vector<char> ok_;                            // per node: evaluation succeeded
+  std::vector<double> dt_;                          // interval durations Δt_k
+  double num_variables_ = 1.0;                      // (N+1) nx + N nu
+  SqpResult result_;
+};
+
+}  // namespace legged_nmpc
