@@ -55,13 +55,24 @@ endforeach()
 # ROS (catkin) — only the nodes use it; the core never includes a ROS header.
 if(LEGGED_NMPC_WITH_ROS)
   set(LEGGED_NMPC_CATKIN_COMPONENTS roscpp std_msgs geometry_msgs sensor_msgs nav_msgs
-      visualization_msgs)
-  find_package(catkin REQUIRED COMPONENTS ${LEGGED_NMPC_CATKIN_COMPONENTS})
+      visualization_msgs diagnostic_msgs tf2_ros)
+  find_package(catkin REQUIRED COMPONENTS ${LEGGED_NMPC_CATKIN_COMPONENTS} message_generation)
+  # The package's own messages and services (msg/, srv/): torque commands, contacts, the policy.
+  file(GLOB LEGGED_NMPC_MSG_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/msg CONFIGURE_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/msg/*.msg)
+  file(GLOB LEGGED_NMPC_SRV_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/srv CONFIGURE_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/srv/*.srv)
+  add_message_files(FILES ${LEGGED_NMPC_MSG_FILES})
+  add_service_files(FILES ${LEGGED_NMPC_SRV_FILES})
+  generate_messages(DEPENDENCIES std_msgs geometry_msgs)
   catkin_package(
     INCLUDE_DIRS include
     LIBRARIES legged_nmpc_core
-    CATKIN_DEPENDS ${LEGGED_NMPC_CATKIN_COMPONENTS}
+    CATKIN_DEPENDS ${LEGGED_NMPC_CATKIN_COMPONENTS} message_runtime
     DEPENDS EIGEN3)
+  # Generated message headers (legged_nmpc/Policy.h, ...) live in the devel space.
+  set(LEGGED_NMPC_ROS_INCLUDE_DIRS ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION}
+    ${catkin_INCLUDE_DIRS})
 endif()
 
 set(LEGGED_NMPC_SHARE_DIR "${CMAKE_INSTALL_FULL_DATADIR}/legged_nmpc")
@@ -127,13 +138,61 @@ if(LEGGED_NMPC_WITH_ROS)
   foreach(_src ${LEGGED_NMPC_NODE_SOURCES})
     get_filename_component(_name ${_src} NAME_WE)
     add_executable(${_name} ${_src})
-    target_include_directories(${_name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+    target_include_directories(${_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/nodes)
+    target_include_directories(${_name} SYSTEM PRIVATE ${LEGGED_NMPC_ROS_INCLUDE_DIRS})
     target_link_libraries(${_name} PRIVATE legged_nmpc_core ${catkin_LIBRARIES})
+    add_dependencies(${_name} ${PROJECT_NAME}_generate_messages_cpp)
     if(LEGGED_NMPC_HAVE_SIM)
       target_link_libraries(${_name} PRIVATE legged_nmpc_sim)
     endif()
+    target_compile_definitions(${_name} PRIVATE
+      LEGGED_NMPC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     install(TARGETS ${_name} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   endforeach()
+  install(DIRECTORY msg srv DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+  # ROS-only tests (test/ros/): gtests of the ROS glue (*_gtest.cpp, plain ctest), and rostests
+  # (*.test) whose test nodes are test/ros/*_rostest.cpp (gtest + roscpp, own main).
+  if(LEGGED_NMPC_BUILD_TESTS AND CATKIN_ENABLE_TESTING)
+    find_package(rostest REQUIRED)
+    file(GLOB LEGGED_NMPC_ROS_GTESTS CONFIGURE_DEPENDS
+      ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/*_gtest.cpp)
+    file(GLOB LEGGED_NMPC_ROS_TEST_NODES CONFIGURE_DEPENDS
+      ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/*_rostest.cpp)
+    foreach(_src ${LEGGED_NMPC_ROS_GTESTS} ${LEGGED_NMPC_ROS_TEST_NODES})
+      get_filename_component(_name ${_src} NAME_WE)
+      set(_target test_ros_${_name})
+      add_executable(${_target} ${_src})
+      target_include_directories(${_target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/nodes
+        ${CMAKE_CURRENT_SOURCE_DIR}/test)
+      target_include_directories(${_target} SYSTEM PRIVATE ${LEGGED_NMPC_ROS_INCLUDE_DIRS})
+      target_link_libraries(${_target} PRIVATE legged_nmpc_core ${catkin_LIBRARIES})
+      add_dependencies(${_target} ${PROJECT_NAME}_generate_messages_cpp)
+      target_compile_definitions(${_target} PRIVATE
+        LEGGED_NMPC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+      if(_name MATCHES "_gtest$")
+        target_link_libraries(${_target} PRIVATE GTest::gtest_main)
+        add_test(NAME ros/${_name} COMMAND ${_target}
+          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+      else()
+        target_link_libraries(${_target} PRIVATE GTest::gtest)
+      endif()
+    endforeach()
+    file(GLOB LEGGED_NMPC_ROSTESTS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
+      ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/*.test)
+    foreach(_test ${LEGGED_NMPC_ROSTESTS})
+      set(_deps)
+      foreach(_src ${LEGGED_NMPC_NODE_SOURCES} ${LEGGED_NMPC_ROS_TEST_NODES})
+        get_filename_component(_name ${_src} NAME_WE)
+        if(_src MATCHES "_rostest.cpp$")
+          list(APPEND _deps test_ros_${_name})
+        else()
+          list(APPEND _deps ${_name})
+        endif()
+      endforeach()
+      add_rostest(${_test} DEPENDENCIES ${_deps})
+    endforeach()
+  endif()
 endif()
 
 # ---------------------------------------------------------------------------------------------

@@ -14,6 +14,8 @@
   <buildtool_depend>catkin</buildtool_depend>
   <buildtool_depend>cmake</buildtool_depend>
 
+  <build_depend>message_generation</build_depend>
+
   <depend>eigen</depend>
   <depend>urdfdom</depend>
   <depend>yaml-cpp</depend>
@@ -24,8 +26,12 @@
   <depend>sensor_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>visualization_msgs</depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>tf2_ros</depend>
 
+  <exec_depend>message_runtime</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>rviz</exec_depend>
 
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>

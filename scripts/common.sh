@@ -15,7 +15,7 @@ LEGGED_NMPC_PACKAGES=(
   ros-core-dev catkin librostest-dev python3-rostest ros-message-generation
   libtf2-ros-dev libtf2-eigen-dev ros-robot-state-publisher
   libgeometry-msgs-dev libsensor-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
-  libstd-msgs-dev
+  libstd-msgs-dev libdiagnostic-msgs-dev
   colcon python3-colcon-ros python3-colcon-cmake
 )
 
@@ -58,7 +58,7 @@ colcon_build() {
   jobs="$(nproc 2>/dev/null || echo 2)"
   MAKEFLAGS="-j${jobs}" colcon build \
     --base-paths "$REPO_ROOT" \
-    --parallel-workers 1 \
+    --executor sequential \
     --event-handlers console_cohesion+ \
     "$@" \
     --cmake-args -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3
