@@ -1,0 +1,161 @@
+#pragma once
+/// @file soft_constraints.h
+/// The inequality constraints of one stage as relaxed-barrier penalties (paper eqs. 9, 10, 16,
+/// 17), with exact gradients and the Gauss-Newton curvature of eq. (23):
+///   friction cone of every stance foot   B(μ_c f_z − sqrt(f_x² + f_y² + ε))      (friction_cone.h)
+///   joint position limits (state)        B(q_j − q_lower) + B(q_upper − q_j)
+///   joint velocity limits (input)        B(v_j + v_limit) + B(v_limit − v_j)
+/// Limits from the URDF (ERRATA 1); infinite limits are skipped. The joint-limit constraints
+/// are linear in s or u, so their Gauss-Newton Hessian B''(z) is exact; the friction cone uses
+/// the curvature selected in the settings (Gauss-Newton by default).
+///
+/// Like the tracking cost, the penalties of interval k are weighted by its duration Δt_k (the
+/// caller passes the weight). Allocation-free.
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "legged_nmpc/ocp/contact_flags.h"
+#include "legged_nmpc/ocp/friction_cone.h"
+#include "legged_nmpc/ocp/relaxed_barrier.h"
+#include "legged_nmpc/ocp/state_input_layout.h"
+
+namespace legged_nmpc {
+
+/// Joint limits of the robot in the layout of q_j / v_j (12 each).
+struct JointLimits {
+  Eigen::Matrix<double, kNumJoints, 1> position_lower;  ///< rad (−inf: none)
+  Eigen::Matrix<double, kNumJoints, 1> position_upper;  ///< rad (+inf: none)
+  Eigen::Matrix<double, kNumJoints, 1> velocity;        ///< |v_j| bound, rad/s (+inf: none)
+};
+
+/// Barrier penalties of one stage (file comment).
+class SoftConstraints {
+ public:
+  /// @p use_position_limits / @p use_velocity_limits switch the joint-limit terms on.
+  SoftConstraints(const JointLimits& limits, bool use_position_limits, bool use_velocity_limits,
+                  const FrictionConeSettings& cone, const RelaxedBarrierSettings& barrier,
+                  BarrierCurvature cone_curvature = BarrierCurvature::kGaussNewton)
+      : limits_(limits),
+        use_position_(use_position_limits),
+        use_velocity_(use_velocity_limits),
+        cone_(cone, barrier),
+        barrier_(barrier),
+        cone_curvature_(cone_curvature) {}
+
+  /// Penalty of the state terms (joint position limits).
+  double stateValue(const StateVector& s) const {
+    if (!use_position_) return 0.0;
+    double value = 0.0;
+    for (int j = 0; j < kNumJoints; ++j) {
+      const double q = s(state_index::kJointPositions + j);
+      if (std::isfinite(limits_.position_lower(j))) {
+        value += barrier_.value(q - limits_.position_lower(j));
+      }
+      if (std::isfinite(limits_.position_upper(j))) {
+        value += barrier_.value(limits_.position_upper(j) - q);
+      }
+    }
+    return value;
+  }
+
+  /// Penalty of the input terms (friction cones of the stance feet, joint velocity limits).
+  double inputValue(const InputVector& u, ContactFlags contacts) const {
+    double value = 0.0;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      if (contacts.inContact(leg)) {
+        value += cone_.barrierValue(u.segment<3>(input_index::contactForce(leg)));
+      }
+    }
+    if (use_velocity_) {
+      for (int j = 0; j < kNumJoints; ++j) {
+        const double v = u(input_index::kJointVelocities + j);
+        const double lim = limits_.velocity(j);
+        if (std::isfinite(lim)) value += barrier_.value(v + lim) + barrier_.value(lim - v);
+      }
+    }
+    return value;
+  }
+
+  /// Adds @p weight × (value, gradient, Gauss-Newton Hessian) of the state terms; returns the
+  /// unweighted value.
+  template <typename MatQ, typename VecQ>
+  double addStateQuadratic(double weight, const StateVector& s, MatQ& Q, VecQ& q) const {
+    if (!use_position_) return 0.0;
+    double value = 0.0;
+    for (int j = 0; j < kNumJoints; ++j) {
+      const int i = state_index::kJointPositions + j;
+      const double x = s(i);
+      if (std::isfinite(limits_.position_lower(j))) {
+        const BarrierExpansion b = barrier_.expansion(x - limits_.position_lower(j));
+        value += b.value;
+        q(i) += weight * b.first;
+        Q(i, i) += weight * b.second;
+      }
+      if (std::isfinite(limits_.position_upper(j))) {
+        const BarrierExpansion b = barrier_.expansion(limits_.position_upper(j) - x);
+        value += b.value;
+        q(i) -= weight * b.first;
+        Q(i, i) += weight * b.second;
+      }
+    }
+    return value;
+  }
+
+  /// Adds @p weight × (value, gradient, Hessian) of the input terms; returns the unweighted value.
+  template <typename MatR, typename VecR>
+  double addInputQuadratic(double weight, const InputVector& u, ContactFlags contacts, MatR& R,
+                           VecR& r) const {
+    double value = 0.0;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      if (!contacts.inContact(leg)) continue;
+      const int o = input_index::contactForce(leg);
+      const ForceQuadraticModel m = cone_.barrierModel(u.segment<3>(o), cone_curvature_);
+      value += m.value;
+      r.template segment<3>(o) += weight * m.gradient;
+      R.template block<3, 3>(o, o) += weight * m.hessian;
+    }
+    if (use_velocity_) {
+      for (int j = 0; j < kNumJoints; ++j) {
+        const int i = input_index::kJointVelocities + j;
+        const double lim = limits_.velocity(j);
+        if (!std::isfinite(lim)) continue;
+        const BarrierExpansion lo = barrier_.expansion(u(i) + lim);
+        const BarrierExpansion hi = barrier_.expansion(lim - u(i));
+        value += lo.value + hi.value;
+        r(i) += weight * (lo.first - hi.first);
+        R(i, i) += weight * (lo.second + hi.second);
+      }
+    }
+    return value;
+  }
+
+  /// Smallest friction-cone margin μ_c f_z − sqrt(f_x² + f_y² + ε) over the stance feet (N);
+  /// +inf if no foot is in contact.
+  double frictionMargin(const InputVector& u, ContactFlags contacts) const {
+    double margin = std::numeric_limits<double>::infinity();
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      if (contacts.inContact(leg)) {
+        margin = std::min(margin, cone_.value(u.segment<3>(input_index::contactForce(leg))));
+      }
+    }
+    return margin;
+  }
+
+  /// The friction cone.
+  const FrictionCone& frictionCone() const { return cone_; }
+  /// The joint limits.
+  const JointLimits& jointLimits() const { return limits_; }
+
+ private:
+  JointLimits limits_;
+  bool use_position_;
+  bool use_velocity_;
+  FrictionCone cone_;
+  RelaxedBarrier barrier_;
+  BarrierCurvature cone_curvature_;
+};
+
+}  // namespace legged_nmpc

@@ -1,0 +1,323 @@
+#include "legged_nmpc/ocp/locomotion_problem.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+#include <random>
+
+#include "allocation_counter.h"
+#include "ocp/locomotion_test_setup.h"
+
+namespace legged_nmpc {
+namespace {
+
+using test::AnymalSetup;
+using test::numericalJacobian;
+using test::relativeError;
+
+ModeSchedule trotSchedule(double t0, double horizon) {
+  const AnymalSetup& a = AnymalSetup::get();
+  GaitSchedule gaits(a.gaits, "trot", 0.0);
+  return gaits.modeSchedule(t0, t0 + horizon);
+}
+
+// Element-wise copies of the constraint views. Why not Eigen::MatrixXd(stage.D()): the views of
+// lq_problem.h are Blocks declared InnerPanel (contiguous), which they are not when nc < nc_max,
+// so Eigen's linear copy reads the wrong elements; a sub-block of them is indexed by (i, j).
+Eigen::MatrixXd constraintC(const LqStage& s) { return s.C().topRows(s.numConstraints()); }
+Eigen::MatrixXd constraintD(const LqStage& s) { return s.D().topRows(s.numConstraints()); }
+Eigen::VectorXd constraintE(const LqStage& s) { return s.e().head(s.numConstraints()); }
+
+struct Point {
+  StateVector x;
+  InputVector u;
+};
+
+// A random point near standing with forces in the cone and moving joints.
+Point randomPoint(const LocomotionProblem& problem, std::mt19937& rng) {
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  Point p;
+  p.x = problem.standingState(0.1, -0.2, 0.3);
+  for (int i = 0; i < kStateDim; ++i) p.x(i) += 0.1 * uni(rng);
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    p.u.segment<3>(input_index::contactForce(leg)) << 15.0 * uni(rng), 15.0 * uni(rng),
+        120.0 + 20.0 * uni(rng);
+  }
+  for (int j = 0; j < kNumJoints; ++j) p.u(input_index::kJointVelocities + j) = 0.8 * uni(rng);
+  return p;
+}
+
+class LocomotionProblemTest : public ::testing::TestWithParam<CentroidalModelKind> {
+ protected:
+  TaskSettings task(BarrierCurvature curvature = BarrierCurvature::kGaussNewton) const {
+    TaskSettings t = AnymalSetup::get().task;
+    t.centroidal_model = GetParam();
+    t.friction_cone_curvature = curvature;
+    return t;
+  }
+};
+
+TEST_P(LocomotionProblemTest, DimensionsAndGridAreFixed) {
+  const AnymalSetup& a = AnymalSetup::get();
+  LocomotionProblem problem(a.model, a.legs, task());
+  EXPECT_EQ(problem.horizon(), 67);
+  EXPECT_EQ(problem.stateDim(), 24);
+  EXPECT_EQ(problem.inputDim(), 24);
+  EXPECT_EQ(problem.maxEqualityConstraints(), 16);
+  for (double t0 : {0.0, 0.123, 0.5, 1.31}) {
+    problem.setup(t0, problem.standingState(), trotSchedule(t0, 1.0), VelocityCommand{0.5, 0, 0});
+    EXPECT_EQ(problem.horizon(), 67);
+    EXPECT_DOUBLE_EQ(problem.nodeTime(0), t0);
+    EXPECT_NEAR(problem.nodeTime(67), t0 + 1.0, 1e-12);
+    for (double s : trotSchedule(t0, 1.0).switchTimes(t0 + 1e-3, t0 + 1.0 - 1e-3)) {
+      bool found = false;
+      for (int k = 0; k <= 67; ++k) found = found || problem.nodeTime(k) == s;
+      EXPECT_TRUE(found) << "switch " << s << " is not a node (t0 = " << t0 << ")";
+    }
+  }
+}
+
+TEST_P(LocomotionProblemTest, ConstraintRowsPerMode) {
+  const AnymalSetup& a = AnymalSetup::get();
+  LocomotionProblem problem(a.model, a.legs, task());
+  problem.setup(0.0, problem.standingState(), trotSchedule(0.0, 1.0), VelocityCommand{});
+  auto ws = problem.makeWorkspace();
+  LqStage stage(24, 24, 24, problem.maxEqualityConstraints());
+  StageEvaluation value;
+  std::vector<Eigen::VectorXd> x, u;
+  problem.idealGuess(problem.standingState(), &x, &u);
+  for (int k = 0; k < problem.horizon(); ++k) {
+    ASSERT_TRUE(problem.approximateStage(k, x[k], u[k], x[k + 1], *ws, &stage, &value));
+    const ContactFlags c = problem.contactFlags(k);
+    EXPECT_EQ(c.numStance(), 2) << "trot has two feet in contact at every time, k = " << k;
+    EXPECT_EQ(stage.numConstraints(), 14);
+    // D has full row rank.
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(constraintD(stage));
+    EXPECT_GT(svd.singularValues().minCoeff(), 1e-3) << c.name();
+  }
+  ModeSchedule stance;
+  problem.setup(0.0, problem.standingState(), stance, VelocityCommand{});
+  ASSERT_TRUE(problem.approximateStage(3, x[3], u[3], x[4], *ws, &stage, &value));
+  EXPECT_EQ(stage.numConstraints(), 12);
+}
+
+// The RK4 row-range claim: rows outside 3..11 of df/ds are zero for every (s, u).
+TEST_P(LocomotionProblemTest, DfdsRowsOutsideRangeAreZero) {
+  const AnymalSetup& a = AnymalSetup::get();
+  LocomotionProblem problem(a.model, a.legs, task());
+  CentroidalDynamics dyn(problem.dynamicsParameters(), GetParam());
+  std::mt19937 rng(7);
+  StateVector f;
+  StateMatrix dfds;
+  StateInputMatrix dfdu;
+  for (int trial = 0; trial < 50; ++trial) {
+    const Point p = randomPoint(problem, rng);
+    dyn.linearize(p.x, p.u, f, dfds, dfdu);
+    EXPECT_EQ(dfds.topRows(kCentroidalDfdsRowBegin).cwiseAbs().maxCoeff(), 0.0);
+    const int end = kCentroidalDfdsRowBegin + kCentroidalDfdsRowCount;
+    EXPECT_EQ(dfds.bottomRows(kStateDim - end).cwiseAbs().maxCoeff(), 0.0);
+  }
+}
+
+// Every derivative of approximateStage against central finite differences.
+TEST_P(LocomotionProblemTest, StageDerivativesMatchFiniteDifferences) {
+  const AnymalSetup& a = AnymalSetup::get();
+  for (BarrierCurvature curvature : {BarrierCurvature::kExact, BarrierCurvature::kGaussNewton}) {
+    LocomotionProblem problem(a.model, a.legs, task(curvature));
+    problem.setup(0.2, problem.standingState(), trotSchedule(0.2, 1.0),
+                  VelocityCommand{0.4, 0.1, 0.2});
+    auto ws = problem.makeWorkspace();
+    std::mt19937 rng(42);
+    const int n = problem.horizon();
+    for (int k : {0, 5, 17, 33, n - 1}) {
+      const Point p = randomPoint(problem, rng);
+      const Point next = randomPoint(problem, rng);
+      const Eigen::VectorXd x = p.x, u = p.u, xn = next.x;
+      LqStage stage(24, 24, 24, 16);
+      StageEvaluation value;
+      ASSERT_TRUE(problem.approximateStage(k, x, u, xn, *ws, &stage, &value));
+      LqStage st(24, 24, 24, 16);
+      auto stageAt = [&](const Eigen::VectorXd& xx, const Eigen::VectorXd& uu) -> const LqStage& {
+        StageEvaluation v;
+        EXPECT_TRUE(problem.approximateStage(k, xx, uu, xn, *ws, &st, &v));
+        return st;
+      };
+      auto costAt = [&](const Eigen::VectorXd& xx, const Eigen::VectorXd& uu) {
+        StageEvaluation v;
+        EXPECT_TRUE(problem.evaluateStage(k, xx, uu, xn, *ws, &v));
+        return v.cost;
+      };
+      auto wrtX = [&](auto g) {
+        return numericalJacobian([&](const Eigen::VectorXd& xx) { return g(xx, u); }, x);
+      };
+      auto wrtU = [&](auto g) {
+        return numericalJacobian([&](const Eigen::VectorXd& uu) { return g(x, uu); }, u);
+      };
+      auto b = [&](const Eigen::VectorXd& xx, const Eigen::VectorXd& uu) -> Eigen::VectorXd {
+        return stageAt(xx, uu).b;
+      };
+      auto e = [&](const Eigen::VectorXd& xx, const Eigen::VectorXd& uu) -> Eigen::VectorXd {
+        return constraintE(stageAt(xx, uu));
+      };
+      auto q = [&](const Eigen::VectorXd& xx, const Eigen::VectorXd& uu) -> Eigen::VectorXd {
+        return stageAt(xx, uu).q;
+      };
+      auto r = [&](const Eigen::VectorXd& xx, const Eigen::VectorXd& uu) -> Eigen::VectorXd {
+        return stageAt(xx, uu).r;
+      };
+      auto c = [&](const Eigen::VectorXd& xx, const Eigen::VectorXd& uu) -> Eigen::VectorXd {
+        return Eigen::VectorXd::Constant(1, costAt(xx, uu));
+      };
+      SCOPED_TRACE("stage " + std::to_string(k) + " contacts " +
+                   problem.contactFlags(k).name() + " curvature " +
+                   std::to_string(static_cast<int>(curvature)));
+      EXPECT_LT(relativeError(stage.A, wrtX(b)), 1e-6) << "A";
+      EXPECT_LT(relativeError(stage.B, wrtU(b)), 1e-6) << "B";
+      EXPECT_LT(relativeError(stage.q.transpose(), wrtX(c)), 1e-6) << "q";
+      EXPECT_LT(relativeError(stage.r.transpose(), wrtU(c)), 1e-6) << "r";
+      EXPECT_LT(relativeError(constraintC(stage), wrtX(e)), 1e-6) << "C";
+      EXPECT_LT(relativeError(constraintD(stage), wrtU(e)), 1e-6) << "D";
+      // Q: tracking + joint position barrier, both exact (the barrier's constraint is linear).
+      EXPECT_LT(relativeError(stage.Q, wrtX(q)), 1e-6) << "Q";
+      EXPECT_EQ(stage.S.cwiseAbs().maxCoeff(), 0.0);
+      EXPECT_LT(relativeError(Eigen::MatrixXd::Zero(24, 24), wrtU(q)), 1e-6) << "S (zero)";
+      const Eigen::MatrixXd R_fd = wrtU(r);
+      if (curvature == BarrierCurvature::kExact) {
+        EXPECT_LT(relativeError(stage.R, R_fd), 1e-6) << "R (exact curvature)";
+      } else {
+        // Gauss-Newton drops B'·∇²h ⪰ 0: the exact Hessian minus R is PSD.
+        const Eigen::MatrixXd diff = 0.5 * (R_fd + R_fd.transpose()) - stage.R;
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(diff);
+        EXPECT_GT(eig.eigenvalues().minCoeff(), -1e-6) << "R (Gauss-Newton)";
+      }
+      // The value reported with the approximation equals evaluateStage's.
+      StageEvaluation v2;
+      ASSERT_TRUE(problem.evaluateStage(k, x, u, xn, *ws, &v2));
+      EXPECT_NEAR(value.cost, v2.cost, 1e-12 * std::max(1.0, std::abs(v2.cost)));
+      EXPECT_NEAR(value.dynamics_defect_sq, v2.dynamics_defect_sq, 1e-9);
+      EXPECT_NEAR(value.equality_sq, v2.equality_sq, 1e-9);
+    }
+  }
+}
+
+TEST_P(LocomotionProblemTest, TerminalIsTheStateCostWithTheSameQ) {
+  const AnymalSetup& a = AnymalSetup::get();
+  LocomotionProblem problem(a.model, a.legs, task());
+  problem.setup(0.0, problem.standingState(), trotSchedule(0.0, 1.0), VelocityCommand{0.5, 0, 0});
+  auto ws = problem.makeWorkspace();
+  std::mt19937 rng(3);
+  const Eigen::VectorXd x = randomPoint(problem, rng).x;
+  LqTerminal terminal(24);
+  StageEvaluation value;
+  ASSERT_TRUE(problem.approximateTerminal(x, *ws, &terminal, &value));
+  const Eigen::VectorXd Qd = problem.trackingCost().stateWeights();
+  EXPECT_LT(relativeError(terminal.Q, Eigen::MatrixXd(Qd.asDiagonal())), 1e-15);
+  const Eigen::VectorXd g = numericalJacobian(
+      [&](const Eigen::VectorXd& xx) {
+        StageEvaluation v;
+        EXPECT_TRUE(problem.evaluateTerminal(xx, *ws, &v));
+        return Eigen::VectorXd::Constant(1, v.cost);
+      },
+      x).transpose();
+  EXPECT_LT(relativeError(terminal.q, g), 1e-6);
+  EXPECT_EQ(value.dynamics_defect_sq, 0.0);
+  EXPECT_EQ(value.equality_sq, 0.0);
+}
+
+TEST_P(LocomotionProblemTest, NonFiniteInputsReturnFalse) {
+  const AnymalSetup& a = AnymalSetup::get();
+  LocomotionProblem problem(a.model, a.legs, task());
+  auto ws = problem.makeWorkspace();
+  Eigen::VectorXd x = problem.standingState();
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(24);
+  u(2) = std::numeric_limits<double>::quiet_NaN();
+  LqStage stage(24, 24, 24, 16);
+  StageEvaluation value;
+  EXPECT_FALSE(problem.approximateStage(0, x, u, x, *ws, &stage, &value));
+  EXPECT_FALSE(problem.evaluateStage(0, x, u, x, *ws, &value));
+  x(5) = std::numeric_limits<double>::infinity();
+  LqTerminal terminal(24);
+  EXPECT_FALSE(problem.approximateTerminal(x, *ws, &terminal, &value));
+  EXPECT_FALSE(problem.evaluateTerminal(x, *ws, &value));
+  EXPECT_FALSE(problem.evaluateStage(0, Eigen::VectorXd::Zero(23), u, x, *ws, &value));
+}
+
+TEST_P(LocomotionProblemTest, HotCallsDoNotAllocate) {
+  const AnymalSetup& a = AnymalSetup::get();
+  LocomotionProblem problem(a.model, a.legs, task());
+  const ModeSchedule modes = trotSchedule(0.3, 1.0);
+  problem.setup(0.3, problem.standingState(), modes, VelocityCommand{0.5, 0, 0.1});
+  auto ws = problem.makeWorkspace();
+  std::mt19937 rng(11);
+  const Point p = randomPoint(problem, rng);
+  const Eigen::VectorXd x = p.x, u = p.u;
+  LqStage stage(24, 24, 24, 16);
+  LqTerminal terminal(24);
+  StageEvaluation value;
+  bool ok = true;
+  {
+    testing::AllocationCounter counter;
+    for (int k = 0; k < problem.horizon(); ++k) {
+      ok = problem.approximateStage(k, x, u, x, *ws, &stage, &value) && ok;
+      ok = problem.evaluateStage(k, x, u, x, *ws, &value) && ok;
+    }
+    ok = problem.approximateTerminal(x, *ws, &terminal, &value) && ok;
+    ok = problem.evaluateTerminal(x, *ws, &value) && ok;
+    problem.setup(0.31, p.x, modes, VelocityCommand{0.5, 0, 0.1});
+    EXPECT_EQ(counter.count(), 0) << "approximateStage/evaluateStage/setup allocated";
+  }
+  EXPECT_TRUE(ok);
+}
+
+TEST_P(LocomotionProblemTest, IdealGuessIsStandingWithQuarterWeight) {
+  const AnymalSetup& a = AnymalSetup::get();
+  LocomotionProblem problem(a.model, a.legs, task());
+  std::vector<Eigen::VectorXd> x, u;
+  problem.idealGuess(problem.standingState(), &x, &u);
+  ASSERT_EQ(x.size(), 68u);
+  ASSERT_EQ(u.size(), 67u);
+  const double quarter = problem.mass() * 9.81 / 4.0;
+  for (const auto& uk : u) {
+    for (int leg = 0; leg < 4; ++leg) {
+      EXPECT_DOUBLE_EQ(uk(input_index::contactForce(leg) + 2), quarter);
+    }
+    EXPECT_EQ(uk.tail<12>().norm(), 0.0);
+  }
+  const StateVector s = problem.standingState();
+  EXPECT_EQ(s.head<6>().norm(), 0.0);
+  EXPECT_DOUBLE_EQ(s(state_index::kBasePosition + 2), a.legs.nominal_base_height);
+  EXPECT_EQ((s.tail<12>() - a.legs.default_joint_positions).norm(), 0.0);
+  // At the standing state the feet are 2.1 mm above z = 0 (the foot frame, not the sole).
+  EXPECT_NEAR(problem.nominalFootHeight(), 0.0021, 5e-4);
+}
+
+TEST_P(LocomotionProblemTest, SwingReferencesOnlyOnSwingLegs) {
+  const AnymalSetup& a = AnymalSetup::get();
+  LocomotionProblem problem(a.model, a.legs, task());
+  problem.setup(0.0, problem.standingState(), trotSchedule(0.0, 1.0), VelocityCommand{});
+  double max_vz = 0.0;
+  for (int k = 0; k < problem.horizon(); ++k) {
+    for (int leg = 0; leg < 4; ++leg) {
+      const double vz = problem.swingVelocityReference(k)(leg);
+      if (problem.contactFlags(k).inContact(leg)) {
+        EXPECT_EQ(vz, 0.0);
+      }
+      max_vz = std::max(max_vz, std::abs(vz));
+    }
+  }
+  EXPECT_GT(max_vz, 0.1);
+  // A swing that lifts off at a node starts with the lift-off velocity.
+  EXPECT_NEAR(problem.swingVelocityReference(0)(1), 0.2, 1e-12);  // RF swings first in trot
+}
+
+INSTANTIATE_TEST_SUITE_P(Kinds, LocomotionProblemTest,
+                         ::testing::Values(CentroidalModelKind::kSingleRigidBody,
+                                           CentroidalModelKind::kFullCentroidal),
+                         [](const auto& info) {
+                           return info.param == CentroidalModelKind::kSingleRigidBody ? "Srbd"
+                                                                                      : "Full";
+                         });
+
+}  // namespace
+}  // namespace legged_nmpc
