@@ -1,5 +1,7 @@
 // Rigid-body model timings on ANYmal C at a fixed random state (single calls, see bench_common.h).
+#include <Eigen/Core>
 #include <random>
+#include <unsupported/Eigen/AutoDiff>  // needs Eigen/Core first
 
 #include "bench_common.h"
 #include "legged_nmpc/model/model.h"
@@ -86,5 +88,19 @@ void BM_CmmBatch(benchmark::State& state) { BM_Cmm(state); }
 LEGGED_NMPC_BENCHMARK_BATCH(BM_CmmBatch, 100);
 void BM_FootJacobiansBatch(benchmark::State& state) { BM_FootJacobians(state); }
 LEGGED_NMPC_BENCHMARK_BATCH(BM_FootJacobiansBatch, 100);
+
+// The AD path the centroidal dynamics may use: CMM (+ CoM) with d/dq of every entry
+// (AutoDiffScalar with 18 fixed-size directions).
+void BM_CmmAutoDiff(benchmark::State& state) {
+  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 18, 1>>;
+  ModelFixture& f = fixture();
+  static legged_nmpc::RobotDataTpl<AD> data(f.model);
+  Eigen::Matrix<AD, 18, 1> q;
+  for (int i = 0; i < 18; ++i) q(i) = AD(f.q(i), Eigen::Matrix<double, 18, 1>::Unit(i));
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(legged_nmpc::centroidalMomentumMatrix(f.model, data, q));
+  }
+}
+LEGGED_NMPC_BENCHMARK(BM_CmmAutoDiff);
 
 }  // namespace

@@ -95,6 +95,16 @@ RobotModel::RobotModel(RobotModelDescription desc)
     foot_frame_ids_.push_back(it->second);
   }
   for (const auto& body : bodies_) total_mass_ += body.inertia.mass;
+  subtree_mass_.resize(bodies_.size());
+  for (int b = 0; b < numBodies(); ++b) subtree_mass_[b] = bodies_[b].inertia.mass;
+  for (int b = numBodies() - 1; b > 0; --b) subtree_mass_[bodies_[b].parent] += subtree_mass_[b];
+  rotation_sin_.assign(bodies_.size(), Eigen::Matrix3d::Zero());
+  rotation_cos_.assign(bodies_.size(), Eigen::Matrix3d::Zero());
+  for (int b = 1; b < numBodies(); ++b) {
+    const Eigen::Matrix3d K = skew(bodies_[b].axis);
+    rotation_sin_[b] = bodies_[b].placement.R * K;
+    rotation_cos_[b] = rotation_sin_[b] * K;
+  }
 }
 
 int RobotModel::jointIndex(const std::string& name) const {

@@ -66,12 +66,22 @@ void forwardKinematicsPlacements(const RobotModel& model, RobotDataTpl<Scalar>& 
   const Vector3Tpl<Scalar> theta = q.template segment<3>(3);
   data.liMi[0] = SE3Tpl<Scalar>(rotationMatrixZyx<Scalar>(theta), q.template head<3>());
   data.oMi[0] = data.liMi[0];
+  using std::cos;
+  using std::sin;
   for (int b = 1; b < model.numBodies(); ++b) {
     const SE3& X = model.jointPlacement(b);
+    const Eigen::Matrix3d& RS = model.jointRotationSin(b);
+    const Eigen::Matrix3d& RC = model.jointRotationCos(b);
+    const Scalar s = sin(q(5 + b)), one_minus_c = Scalar(1) - cos(q(5 + b));
     SE3Tpl<Scalar>& liMi = data.liMi[b];
-    liMi.R = X.R.template cast<Scalar>() * axisRotation<Scalar>(model.jointAxis(b), q(5 + b));
+    // Rodrigues with precomputed double factors: 18 scalar-times-double products.
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) liMi.R(r, c) = X.R(r, c) + s * RS(r, c) + one_minus_c * RC(r, c);
+    }
     liMi.p = X.p.template cast<Scalar>();
-    data.oMi[b] = data.oMi[model.parent(b)] * liMi;
+    const SE3Tpl<Scalar>& oMp = data.oMi[model.parent(b)];
+    data.oMi[b].R = oMp.R * liMi.R;
+    data.oMi[b].p = oMp.R * X.p + oMp.p;  // double translation: mixed product
   }
 }
 
@@ -118,7 +128,7 @@ template <typename Scalar>
 Vector3Tpl<Scalar> framePosition(const RobotModel& model, const RobotDataTpl<Scalar>& data,
                                  int frame_id) {
   const SE3Tpl<Scalar>& oMb = data.oMi[model.frameBody(frame_id)];
-  return oMb.actPoint(model.framePlacement(frame_id).p.template cast<Scalar>());
+  return oMb.actPoint(model.framePlacement(frame_id).p);
 }
 
 /// Position in world of the frame called @p frame_name (3; after forwardKinematics). Throws
@@ -135,8 +145,7 @@ template <typename Scalar>
 const std::vector<Vector3Tpl<Scalar>>& footPositions(const RobotModel& model,
                                                      RobotDataTpl<Scalar>& data) {
   for (int leg = 0; leg < model.numLegs(); ++leg) {
-    data.p_WF[leg] = data.oMi[model.footBody(leg)].actPoint(
-        model.footPlacement(leg).p.template cast<Scalar>());
+    data.p_WF[leg] = data.oMi[model.footBody(leg)].actPoint(model.footPlacement(leg).p);
   }
   return data.p_WF;
 }
@@ -158,8 +167,7 @@ const std::vector<Eigen::Matrix<Scalar, 6, Eigen::Dynamic>>& computeFootJacobian
     J.template block<3, 3>(3, 0).setZero();
     J.template block<3, 3>(3, 3).setIdentity();
     for (int b = model.footBody(leg); b > 0; b = model.parent(b)) {
-      const Vector3Tpl<Scalar> axis_W =
-          data.oMi[b].R * model.jointAxis(b).template cast<Scalar>();
+      const Vector3Tpl<Scalar> axis_W = data.oMi[b].R * model.jointAxis(b);
       J.template block<3, 1>(0, 5 + b) = axis_W.cross(p_WF - data.oMi[b].p);
       J.template block<3, 1>(3, 5 + b) = axis_W;
     }

@@ -35,6 +35,8 @@ class RobotDataTpl {
         a(model.numBodies(), Vector6::Zero()),
         f(model.numBodies(), Vector6::Zero()),
         Ycrb(model.numBodies()),
+        mc_sub(model.numBodies(), Vector3::Zero()),
+        I_sub(model.numBodies(), Matrix3::Zero()),
         p_WF(model.numLegs(), Vector3::Zero()),
         J_WF(model.numLegs(), Matrix6X::Zero(6, model.nv())),
         J_leg(model.numLegs(), Matrix3::Zero()),
@@ -51,7 +53,10 @@ class RobotDataTpl {
   std::vector<Vector6> v;  ///< per body: twist [v; w] in its own frame (if computed with v)
   std::vector<Vector6> a;  ///< per body: spatial acceleration, own frame (rnea; incl. -gravity)
   std::vector<Vector6> f;  ///< per body: force [f; n] transmitted by its joint, own frame (rnea)
-  std::vector<Inertia> Ycrb;  ///< per body: composite inertia of its subtree, own frame
+  std::vector<Inertia> Ycrb;  ///< per body: composite inertia of its subtree, own frame (crba)
+  /// per body, world axes, relative to the base origin p_WB (centroidalMomentumMatrix):
+  std::vector<Vector3> mc_sub;  ///< first mass moment of the subtree, sum m_k (c_k - p_WB) (3)
+  std::vector<Matrix3> I_sub;   ///< rotational inertia of the subtree about p_WB (3x3)
 
   // --- feet (footPositions / footJacobians) ---
   std::vector<Vector3> p_WF;   ///< per leg: foot position in world (3)

@@ -72,6 +72,14 @@ class RobotModel {
   const Eigen::Vector3d& jointAxis(int body) const { return bodies_[body].axis; }
   /// Spatial inertia of @p body in its own frame.
   const Inertia& bodyInertia(int body) const { return bodies_[body].inertia; }
+  /// Mass of @p body and everything below it (kg).
+  double subtreeMass(int body) const { return subtree_mass_[body]; }
+  /// Rodrigues terms of the joint rotation, so that the rotation of @p body in its parent is
+  /// R(q_j) = R0 + sin(q_j) RS + (1 - cos(q_j)) RC with R0 = jointPlacement(body).R,
+  /// RS = R0 [axis]x, RC = R0 [axis]x^2 (3x3 each; precomputed: with an AD scalar only sin and
+  /// cos carry derivatives).
+  const Eigen::Matrix3d& jointRotationSin(int body) const { return rotation_sin_[body]; }
+  const Eigen::Matrix3d& jointRotationCos(int body) const { return rotation_cos_[body]; }
 
   // --- joints (nj, leg order) ---
   const std::vector<std::string>& jointNames() const { return joint_names_; }
@@ -110,6 +118,8 @@ class RobotModel {
   std::unordered_map<std::string, int> frame_index_;
   std::vector<std::string> leg_names_;
   std::vector<int> foot_frame_ids_;
+  std::vector<double> subtree_mass_;
+  std::vector<Eigen::Matrix3d> rotation_sin_, rotation_cos_;
   double total_mass_ = 0.0;
 };
 
