@@ -1,0 +1,11 @@
+# Receding-horizon loop of ANYmal C (include/legged_nmpc/mpc/mpc_settings.h documents every key;
+# all keys are required). The OCP itself (horizon, weights, command limits) is in task.yaml.
+rate_hz: 100                 # MPC updates per second
+sqp_iterations: 1            # per update: 1 = real-time iteration
+initial_sqp_iterations: 10   # first update (standing guess): converge before the first use
+num_threads: 1               # SQP per-node threads (results do not depend on it)
+dynamics: srbd               # srbd | full (centroidal model of the OCP)
+feedback_gains: true         # put the Riccati gains K into the policy
+latency_mode: fixed          # fixed | measured (closed loop: when a policy becomes available)
+latency_ms: 10.0             # fixed latency: the state at t is acted on from t + 10 ms
+initial_gait: stance         # gait clock at start-up

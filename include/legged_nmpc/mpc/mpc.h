@@ -1,0 +1,282 @@
+#pragma once
+/// @file mpc.h
+/// The receding-horizon loop (DESIGN.md §4 "mpc/", paper §4): owns the locomotion OCP, the SQP
+/// solver and the gait clock, turns (t, measured state, command, gait requests) into a Policy.
+///
+/// One update(t, ŝ):
+///   1. the mode schedule of [t, t + T] is cut from the gait clock (gait_schedule.h; gait
+///      requests switch at the next cycle boundary of the running gait);
+///   2. the OCP is set up at t from ŝ and the command (time grid with a node on every switch,
+///      references, swing references; locomotion_problem.h);
+///   3. warm start: the previous policy shifted onto the new grid (warm_start.h); the first
+///      update (no previous policy) starts from the standing guess with the input reference of
+///      each interval's contacts and runs settings.initial_sqp_iterations iterations instead;
+///   4. settings.sqp_iterations SQP iterations (1 = real-time iteration) from x_0 = ŝ;
+///   5. the policy is filled: node times, states, inputs, feedback gains, contact flags per
+///      interval.
+/// Nothing throws inside update() and, after the first call, nothing allocates: a non-finite
+/// input or an unusable SQP result (line search / QP / numerical failure) is reported in
+/// info().status and the previous policy is kept as it was (its valid flag says whether there
+/// ever was one; the WBC judges its age).
+
+#include <Eigen/Core>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "legged_nmpc/model/leg_frames.h"
+#include "legged_nmpc/model/robot_model.h"
+#include "legged_nmpc/mpc/mpc_settings.h"
+#include "legged_nmpc/mpc/policy.h"
+#include "legged_nmpc/mpc/warm_start.h"
+#include "legged_nmpc/ocp/gait.h"
+#include "legged_nmpc/ocp/gait_schedule.h"
+#include "legged_nmpc/ocp/locomotion_problem.h"
+#include "legged_nmpc/ocp/mode_schedule.h"
+#include "legged_nmpc/ocp/reference_generator.h"
+#include "legged_nmpc/ocp/task_settings.h"
+#include "legged_nmpc/solver/sqp_result.h"
+#include "legged_nmpc/solver/sqp_settings.h"
+#include "legged_nmpc/solver/sqp_solver.h"
+
+namespace legged_nmpc {
+
+/// Outcome of an Mpc call.
+enum class MpcStatus {
+  kOk,               ///< done as asked
+  kCommandClamped,   ///< setCommand: accepted after clamping to the task's command limits
+  kInvalidCommand,   ///< setCommand: a non-finite component; the previous command is kept
+  kUnknownGait,      ///< requestGait: no gait of that name (lastError() lists the known ones)
+  kInvalidRequest,   ///< requestGait: the time is not finite or before the gait clock start
+  kNonFiniteState,   ///< update: t or the state is not finite; the previous policy is kept
+  kSolverFailed,     ///< update: the SQP result is not usable; the previous policy is kept
+  kInternalError,    ///< update: an exception inside the OCP set-up; previous policy kept
+};
+
+/// "ok", "command_clamped", ... (snake case of the enumerator).
+inline const char* to_string(MpcStatus status) {
+  switch (status) {
+    case MpcStatus::kOk: return "ok";
+    case MpcStatus::kCommandClamped: return "command_clamped";
+    case MpcStatus::kInvalidCommand: return "invalid_command";
+    case MpcStatus::kUnknownGait: return "unknown_gait";
+    case MpcStatus::kInvalidRequest: return "invalid_request";
+    case MpcStatus::kNonFiniteState: return "non_finite_state";
+    case MpcStatus::kSolverFailed: return "solver_failed";
+    case MpcStatus::kInternalError: return "internal_error";
+  }
+  return "unknown";
+}
+
+/// Statistics of the last update().
+struct MpcUpdateInfo {
+  MpcStatus status = MpcStatus::kOk;              ///< of the update
+  SqpStatus sqp_status = SqpStatus::kMaxIterations;  ///< of its solve (if one ran)
+  int sqp_iterations = 0;                         ///< QP steps taken
+  double solve_ms = 0.0;                          ///< wall time of the SQP solve (ms)
+  double update_ms = 0.0;                         ///< wall time of the whole update (ms)
+  double cost = 0.0;                              ///< φ of the returned iterate
+  double constraint_violation = 0.0;              ///< θ of the returned iterate
+  double time = 0.0;                              ///< t of the update (s)
+  long updates = 0;                               ///< update() calls since construction
+  long failures = 0;                              ///< updates with kSolverFailed/kInternalError
+};
+
+/// The MPC loop (see the file comment).
+class Mpc {
+ public:
+  /// Builds the OCP for @p model / @p legs with @p task (its centroidal model replaced by
+  /// settings.dynamics), the SQP solvers and the gait clock over @p gaits running
+  /// settings.initial_gait from @p start_time (s). Allocates everything. Throws
+  /// std::invalid_argument for invalid settings or an unknown initial gait.
+  Mpc(const RobotModel& model, const LegFrames& legs, const TaskSettings& task,
+      const GaitLibrary& gaits, const MpcSettings& settings, double start_time = 0.0)
+      : settings_((settings.validate(), settings)),
+        task_(withDynamics(task, settings.dynamics)),
+        problem_(std::make_unique<LocomotionProblem>(model, legs, task_)),
+        solver_(std::make_unique<SqpSolver>(
+            *problem_, sqpSettings(settings.sqp_iterations, settings))),
+        initial_solver_(std::make_unique<SqpSolver>(
+            *problem_, sqpSettings(settings.initial_sqp_iterations, settings))),
+        gaits_(gaits, settings.initial_gait, start_time),
+        policy_(problem_->horizon()) {
+    const int n = problem_->horizon();
+    modes_.reserve(64);
+    times_.assign(static_cast<std::size_t>(n) + 1, 0.0);
+    contacts_.assign(static_cast<std::size_t>(n), ContactFlags::stance());
+    x_guess_.assign(static_cast<std::size_t>(n) + 1, Eigen::VectorXd::Zero(kStateDim));
+    u_guess_.assign(static_cast<std::size_t>(n), Eigen::VectorXd::Zero(kInputDim));
+    x0_ = Eigen::VectorXd::Zero(kStateDim);
+    last_error_.reserve(256);
+  }
+
+  Mpc(const Mpc&) = delete;
+  Mpc& operator=(const Mpc&) = delete;
+
+  /// Sets the velocity command (heading frame: forward, lateral, yaw rate) used from the next
+  /// update on, clamped to the task's command limits (kCommandClamped if it had to be). A
+  /// non-finite component → kInvalidCommand and the previous command stays.
+  MpcStatus setCommand(const VelocityCommand& command) {
+    if (!std::isfinite(command.forward) || !std::isfinite(command.lateral) ||
+        !std::isfinite(command.yaw_rate)) {
+      last_error_ = "setCommand: non-finite command component; the previous command is kept";
+      return MpcStatus::kInvalidCommand;
+    }
+    command_ = ReferenceGenerator::clamp(command, task_.commands);
+    const bool clamped = command_.forward != command.forward ||
+                         command_.lateral != command.lateral ||
+                         command_.yaw_rate != command.yaw_rate;
+    return clamped ? MpcStatus::kCommandClamped : MpcStatus::kOk;
+  }
+
+  /// Requests gait @p name at time @p t (switches at the next cycle boundary of the running
+  /// gait, gait_schedule.h); the switch time goes to @p switch_time if given. Unknown name →
+  /// kUnknownGait with lastError() naming the known gaits; a time before the clock's start or
+  /// not finite → kInvalidRequest. Nothing changes on an error.
+  MpcStatus requestGait(const std::string& name, double t, double* switch_time = nullptr) {
+    if (!gaits_.library().contains(name)) {
+      last_error_ = "unknown gait '" + name + "'; known gaits:";
+      for (const std::string& known : gaits_.library().names()) last_error_ += " " + known;
+      return MpcStatus::kUnknownGait;
+    }
+    if (!std::isfinite(t)) {
+      last_error_ = "requestGait: time is not finite";
+      return MpcStatus::kInvalidRequest;
+    }
+    try {
+      const double ts = gaits_.requestGait(name, t);
+      if (switch_time != nullptr) *switch_time = ts;
+    } catch (const std::exception& e) {
+      last_error_ = e.what();
+      return MpcStatus::kInvalidRequest;
+    }
+    return MpcStatus::kOk;
+  }
+
+  /// One MPC update at time @p t (s) from the measured OCP state @p s_measured (24, see
+  /// state_input_layout.h; WholeBodyController::measuredState computes it). Returns the policy
+  /// (the new one on success, the previous one otherwise; see info().status).
+  const Policy& update(double t, const StateVector& s_measured) {
+    const auto start = std::chrono::steady_clock::now();
+    info_.time = t;
+    ++info_.updates;
+    info_.solve_ms = 0.0;
+    info_.sqp_iterations = 0;
+    if (!std::isfinite(t) || !s_measured.allFinite()) {
+      info_.status = MpcStatus::kNonFiniteState;
+      info_.update_ms = msSince(start);
+      return policy_;
+    }
+    try {
+      gaits_.modeSchedule(t, t + task_.horizon, &modes_);
+      problem_->setup(t, s_measured, modes_, command_);
+      const int n = problem_->horizon();
+      for (int k = 0; k <= n; ++k) times_[static_cast<std::size_t>(k)] = problem_->nodeTime(k);
+      for (int k = 0; k < n; ++k) contacts_[static_cast<std::size_t>(k)] = problem_->contactFlags(k);
+      SqpSolver* solver = solver_.get();
+      if (policy_.valid) {
+        shiftGuess(policy_, times_, contacts_, problem_->mass(),
+                   ReferenceGenerator::kGravityAcceleration, &x_guess_, &u_guess_);
+      } else {
+        problem_->standingGaitGuess(s_measured, &x_guess_, &u_guess_);
+        solver = initial_solver_.get();
+      }
+      x0_ = s_measured;
+      const SqpResult& result = solver->solve(x0_, x_guess_, u_guess_);
+      info_.sqp_status = result.status;
+      info_.sqp_iterations = result.iterations;
+      info_.solve_ms = result.total_ms;
+      info_.cost = result.cost;
+      info_.constraint_violation = result.constraint_violation;
+      if (isUsable(result.status)) {
+        fillPolicy(result);
+        info_.status = MpcStatus::kOk;
+      } else {
+        info_.status = MpcStatus::kSolverFailed;
+        ++info_.failures;
+      }
+    } catch (const std::exception&) {
+      // Not expected (setup throws only for a non-finite t, checked above); never propagate.
+      info_.status = MpcStatus::kInternalError;
+      ++info_.failures;
+    }
+    info_.update_ms = msSince(start);
+    return policy_;
+  }
+
+  /// The current policy (valid once an update succeeded).
+  const Policy& policy() const { return policy_; }
+  /// Statistics of the last update().
+  const MpcUpdateInfo& info() const { return info_; }
+  /// The command in use (after clamping).
+  const VelocityCommand& command() const { return command_; }
+  /// Message of the last error status (unknown gait: lists the known gaits).
+  const std::string& lastError() const { return last_error_; }
+  /// The gait clock.
+  const GaitSchedule& gaitSchedule() const { return gaits_; }
+  /// The OCP (set up at the last update's t).
+  const LocomotionProblem& problem() const { return *problem_; }
+  /// The mode schedule of the last update's horizon.
+  const ModeSchedule& modeSchedule() const { return modes_; }
+  /// The settings.
+  const MpcSettings& settings() const { return settings_; }
+  /// The task actually used (TaskSettings with the centroidal model of the settings).
+  const TaskSettings& task() const { return task_; }
+  /// Forgets the previous solution: the next update starts again from the standing guess.
+  void resetWarmStart() { policy_.valid = false; }
+
+ private:
+  static TaskSettings withDynamics(TaskSettings task, CentroidalModelKind kind) {
+    task.centroidal_model = kind;
+    return task;
+  }
+  static SqpSettings sqpSettings(int iterations, const MpcSettings& settings) {
+    SqpSettings s;
+    s.max_iterations = iterations;
+    s.num_threads = settings.num_threads;
+    s.use_feedback_policy = settings.feedback_gains;
+    s.verbose = false;
+    return s;
+  }
+  static double msSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+        .count();
+  }
+
+  void fillPolicy(const SqpResult& result) {
+    const int n = problem_->horizon();
+    for (int k = 0; k <= n; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      policy_.times[i] = times_[i];
+      policy_.states[i] = result.x[i];
+    }
+    for (int k = 0; k < n; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      policy_.inputs[i] = result.u[i];
+      policy_.gains[i] = result.K[i];
+      policy_.contacts[i] = contacts_[i];
+    }
+    policy_.valid = true;
+  }
+
+  MpcSettings settings_;
+  TaskSettings task_;
+  std::unique_ptr<LocomotionProblem> problem_;
+  std::unique_ptr<SqpSolver> solver_;          // settings.sqp_iterations
+  std::unique_ptr<SqpSolver> initial_solver_;  // settings.initial_sqp_iterations
+  GaitSchedule gaits_;
+  ModeSchedule modes_;
+  VelocityCommand command_;
+  Policy policy_;
+  MpcUpdateInfo info_;
+  std::vector<double> times_;
+  std::vector<ContactFlags> contacts_;
+  std::vector<Eigen::VectorXd> x_guess_, u_guess_;
+  Eigen::VectorXd x0_;
+  std::string last_error_;
+};
+
+}  // namespace legged_nmpc

@@ -1,0 +1,354 @@
+#pragma once
+/// @file closed_loop.h
+/// The lockstep closed loop of a scenario: MuJoCo (1 kHz) + MPC (at its rate, with a latency
+/// model) + whole-body controller (every step). The simulator waits for the controller, so a
+/// run with a fixed latency is deterministic and reproducible on any machine.
+///
+/// One control step k (t = k·dt) reads top to bottom:
+///   1. scenario events due at t: command entries (setCommand, requestGait), pushes;
+///   2. state estimate = the simulator's ground truth (with sensor_noise: the noisy encoders,
+///      and the IMU's orientation and gyro errors carried over onto the base);
+///   3. latency model: a pending policy whose release step has come becomes active;
+///   4. MPC, every round(1 / (rate · dt)) steps: update(t, s_measured) on the state at t; the
+///      policy becomes active at t + latency (policy_delay.h). The very first solve (t = 0)
+///      is active at once: a robot's controller is started before it is asked to move;
+///   5. WBC: torques from the active policy, the state at t and the measured foot contacts;
+///   6. sim.step(τ); the step is logged and checked for a fall (the run stops at a fall).
+///
+/// This header uses the MuJoCo wrapper (legged_nmpc::sim): it is for the apps and tests, not
+/// for the MuJoCo-free core.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "legged_nmpc/control/wbc_settings.h"
+#include "legged_nmpc/control/whole_body_controller.h"
+#include "legged_nmpc/model/leg_frames.h"
+#include "legged_nmpc/model/robot_model.h"
+#include "legged_nmpc/mpc/mpc.h"
+#include "legged_nmpc/mpc/mpc_settings.h"
+#include "legged_nmpc/ocp/gait.h"
+#include "legged_nmpc/ocp/task_settings.h"
+#include "legged_nmpc/runner/policy_delay.h"
+#include "legged_nmpc/runner/run_metrics.h"
+#include "legged_nmpc/runner/scenario.h"
+#include "legged_nmpc/sim/mujoco_sim.h"
+#include "legged_nmpc/sim/sim_settings.h"
+
+namespace legged_nmpc {
+
+/// Where the closed loop finds the robot, the task, the gaits, the controllers and the scene.
+struct ClosedLoopFiles {
+  std::string robot_yaml;  ///< config/anymal_c/robot.yaml
+  std::string task_yaml;   ///< config/anymal_c/task.yaml
+  std::string gaits_yaml;  ///< config/anymal_c/gaits.yaml
+  std::string wbc_yaml;    ///< config/anymal_c/wbc.yaml
+  std::string mpc_yaml;    ///< config/anymal_c/mpc.yaml
+  std::string scene_xml;   ///< urdf/scene.xml
+
+  /// The files of a source tree or an installed share directory @p root.
+  static ClosedLoopFiles fromRoot(const std::string& root) {
+    ClosedLoopFiles f;
+    f.robot_yaml = root + "/config/anymal_c/robot.yaml";
+    f.task_yaml = root + "/config/anymal_c/task.yaml";
+    f.gaits_yaml = root + "/config/anymal_c/gaits.yaml";
+    f.wbc_yaml = root + "/config/anymal_c/wbc.yaml";
+    f.mpc_yaml = root + "/config/anymal_c/mpc.yaml";
+    f.scene_xml = root + "/urdf/scene.xml";
+    return f;
+  }
+};
+
+/// Everything loaded and validated, nothing constructed yet (so a run never starts
+/// half-configured: all parsing errors come out of loadClosedLoopConfig).
+struct ClosedLoopConfig {
+  LegFrames legs;
+  TaskSettings task;
+  GaitLibrary gaits;
+  WbcSettings wbc;
+  MpcSettings mpc;   ///< mpc.yaml with the scenario's overrides applied
+  SimSettings sim;   ///< defaults with the scenario's knobs applied
+  Scenario scenario;
+  /// CSV log period in control steps (10 = 100 Hz at 1 kHz).
+  int log_every_steps = 10;
+};
+
+/// Loads every file and the scenario @p scenario_yaml, applies the overrides and validates
+/// everything. Throws ConfigError / std::invalid_argument naming the file and the key.
+inline ClosedLoopConfig loadClosedLoopConfig(const ClosedLoopFiles& files,
+                                             const std::string& scenario_yaml) {
+  ClosedLoopConfig c{loadLegFrames(files.robot_yaml), loadTaskSettings(files.task_yaml),
+                     loadGaitLibrary(files.gaits_yaml), loadWbcSettings(files.wbc_yaml),
+                     loadMpcSettings(files.mpc_yaml), SimSettings{}, Scenario{}, 10};
+  c.scenario = loadScenario(scenario_yaml, c.gaits.names());
+  const Scenario& s = c.scenario;
+  if (s.mpc.rate_hz) c.mpc.rate_hz = *s.mpc.rate_hz;
+  if (s.mpc.sqp_iterations) c.mpc.sqp_iterations = *s.mpc.sqp_iterations;
+  if (s.mpc.latency_ms) {
+    c.mpc.latency_ms = *s.mpc.latency_ms;
+    c.mpc.latency_mode = LatencyMode::kFixed;
+  }
+  if (s.mpc.dynamics) c.mpc.dynamics = parseCentroidalModelKind(*s.mpc.dynamics);
+  c.mpc.validate();
+  c.sim.scene_path = files.scene_xml;
+  if (s.floor_friction) c.sim.floor_friction = *s.floor_friction;
+  c.sim.base_mass_add = s.base_mass_add;
+  c.sim.sensor_noise = s.sensor_noise;
+  c.sim.noise_seed = static_cast<std::uint64_t>(s.seed);
+  validateSimSettings(c.sim);
+  return c;
+}
+
+/// The result of a run.
+struct ClosedLoopResult {
+  RunMetrics metrics;
+  std::vector<RunSample> samples;  ///< one per control step
+};
+
+/// The closed loop of one scenario (see the file comment).
+class ClosedLoop {
+ public:
+  /// Builds the model, MPC, WBC and simulator from @p config (already validated).
+  explicit ClosedLoop(const ClosedLoopConfig& config)
+      : config_(config),
+        model_(loadRobotModel(config.legs)),
+        mpc_(model_, config.legs, config.task, config.gaits, config.mpc),
+        wbc_(model_, config.legs, config.wbc),
+        sim_(config.sim),
+        delay_(mpc_.problem().horizon()) {
+    q_ = Eigen::VectorXd::Zero(model_.nq());
+    v_ = Eigen::VectorXd::Zero(model_.nv());
+  }
+
+  /// Runs the scenario; writes DIR/log.csv and DIR/metrics.json if @p out_dir is not empty
+  /// (the directory must exist). Throws std::runtime_error if a file cannot be written.
+  ClosedLoopResult run(const std::string& out_dir = "") {
+    const Scenario& sc = config_.scenario;
+    const double dt = sim_.timestep();
+    const long total_steps = std::lround(sc.duration / dt);
+    const long mpc_period = std::max<long>(1, std::lround(1.0 / (config_.mpc.rate_hz * dt)));
+    const long fixed_delay = PolicyDelay::steps(config_.mpc.latency_ms * 1e-3, dt);
+    const bool measured_latency = config_.mpc.latency_mode == LatencyMode::kMeasured;
+
+    sim_.resetStanding(config_.legs.default_joint_positions);
+    if (sc.floor_friction) sim_.setFloorFriction(*sc.floor_friction);
+    const double mu = sim_.floorFriction();
+
+    std::FILE* csv = nullptr;
+    if (!out_dir.empty()) {
+      csv = std::fopen((out_dir + "/log.csv").c_str(), "w");
+      if (csv == nullptr) throw std::runtime_error("cannot write " + out_dir + "/log.csv");
+      writeCsvHeader(csv);
+    }
+
+    ClosedLoopResult result;
+    result.samples.reserve(static_cast<std::size_t>(total_steps) + 1);
+    std::size_t next_command = 0, next_push = 0;
+    Eigen::Vector3d command = Eigen::Vector3d::Zero();
+    double command_start = 0.0;
+    std::string gait = config_.mpc.initial_gait;
+    JointTorques tau = JointTorques::Zero();
+    const auto wall_start = std::chrono::steady_clock::now();
+    for (long step = 0; step < total_steps; ++step) {
+      const double t = static_cast<double>(step) * dt;
+      // 1. scenario events
+      while (next_command < sc.commands.size() && sc.commands[next_command].t <= t + 1e-9) {
+        const ScenarioCommand& c = sc.commands[next_command++];
+        mpc_.setCommand({c.vx, c.vy, c.wz});
+        const VelocityCommand& used = mpc_.command();
+        command = Eigen::Vector3d(used.forward, used.lateral, used.yaw_rate);
+        command_start = t;
+        if (!c.gait.empty()) {
+          if (mpc_.requestGait(c.gait, t) != MpcStatus::kOk) {
+            throw std::runtime_error("scenario " + sc.source + ": " + mpc_.lastError());
+          }
+          gait = c.gait;
+        }
+      }
+      while (next_push < sc.pushes.size() && sc.pushes[next_push].t <= t + 1e-9) {
+        const ScenarioPush& p = sc.pushes[next_push++];
+        sim_.applyPush(p.force, Eigen::Vector3d::Zero(), p.duration);
+      }
+      // 2. state estimate
+      estimateState();
+      // 3. latency model, 4. MPC
+      delay_.advance(step);
+      bool updated = false;
+      if (step % mpc_period == 0) {
+        const StateVector& s = wbc_.measuredState(q_, v_);
+        mpc_.update(t, s);
+        updated = true;
+        const MpcUpdateInfo& info = mpc_.info();
+        if (info.status == MpcStatus::kOk) {
+          const long delay = step == 0 ? 0
+                             : measured_latency
+                                 ? PolicyDelay::steps(info.solve_ms * 1e-3, dt, true)
+                                 : fixed_delay;
+          delay_.submit(mpc_.policy(), step, delay);
+        }
+      }
+      // 5. WBC
+      const SimContacts& contacts = sim_.contacts();
+      ContactFlags measured = ContactFlags::fly();
+      for (int leg = 0; leg < kNumLegs; ++leg) {
+        measured.setContact(leg, contacts.foot_in_contact[static_cast<std::size_t>(leg)]);
+      }
+      const WbcStatus wbc_status = wbc_.compute(delay_.active(), t, q_, v_, measured, &tau);
+      // 6. simulate, log, check
+      sim_.step(tau);
+      RunSample sample;
+      const SimBaseState& base = sim_.base();
+      sample.t = sim_.time();
+      sample.p_WB = base.p_WB;
+      sample.theta_WB = base.theta_WB;
+      sample.v_WB = base.v_WB;
+      sample.omega_W = base.omega_WB_W;
+      sample.command = command;
+      sample.command_start = command_start;
+      sample.non_foot_contacts = sim_.contacts().non_foot_contacts;
+      sample.friction_margin = frictionMargin(sim_.contacts(), mu);
+      sample.saturated_joints = sim_.saturatedJoints();
+      sample.mpc_updated = updated;
+      if (updated) {
+        sample.solve_ms = mpc_.info().solve_ms;
+        sample.sqp_failed = mpc_.info().status != MpcStatus::kOk;
+      }
+      result.samples.push_back(sample);
+      if (csv != nullptr && step % config_.log_every_steps == 0) {
+        writeCsvRow(csv, sample, gait, wbc_status);
+      }
+      if (!fallReason(sample, FallCriteria{}).empty()) break;
+    }
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    if (csv != nullptr) std::fclose(csv);
+    result.metrics = computeMetrics(result.samples, wall);
+    if (!out_dir.empty()) {
+      const std::string path = out_dir + "/metrics.json";
+      std::FILE* f = std::fopen(path.c_str(), "w");
+      if (f == nullptr) throw std::runtime_error("cannot write " + path);
+      const std::string json = metricsToJson(result.metrics);
+      std::fputs(json.c_str(), f);
+      std::fclose(f);
+    }
+    return result;
+  }
+
+  const Mpc& mpc() const { return mpc_; }
+  const WholeBodyController& wbc() const { return wbc_; }
+  const MujocoSim& sim() const { return sim_; }
+  const RobotModel& model() const { return model_; }
+
+ private:
+  // 1 − ‖f_t‖ / (μ f_n), min over feet in contact (flat floor: n = e_z); NaN if none.
+  static double frictionMargin(const SimContacts& contacts, double mu) {
+    double margin = std::numeric_limits<double>::quiet_NaN();
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const auto i = static_cast<std::size_t>(leg);
+      const Eigen::Vector3d& f = contacts.f_W[i];
+      if (!contacts.foot_in_contact[i] || !(f.z() > 0.0)) continue;
+      const double m = 1.0 - f.head<2>().norm() / (mu * f.z());
+      margin = std::isfinite(margin) ? std::min(margin, m) : m;
+    }
+    return margin;
+  }
+
+  // q_, v_ from the simulator (see the file comment, step 2).
+  void estimateState() {
+    const SimState& truth = sim_.state();
+    q_ = truth.q;
+    v_ = truth.v;
+    if (!config_.sim.sensor_noise) return;
+    const SimSensors& sensors = sim_.sensors();
+    const SimImuReading& imu_true = sim_.imuGroundTruth();
+    q_.tail<kNumJoints>() = sensors.q_joints;
+    v_.tail<kNumJoints>() = sensors.v_joints;
+    // IMU errors, expressed in the world frame, applied to the base.
+    const Eigen::Matrix3d R_err =
+        (sensors.imu.quat_WI * imu_true.quat_WI.conjugate()).toRotationMatrix();
+    const Eigen::Matrix3d R_WB = R_err * sim_.base().quat_WB.toRotationMatrix();
+    const Eigen::Vector3d theta = truth.q.segment<3>(3);
+    const double yaw = std::atan2(R_WB(1, 0), R_WB(0, 0));
+    const double pitch = std::asin(std::clamp(-R_WB(2, 0), -1.0, 1.0));
+    const double roll = std::atan2(R_WB(2, 1), R_WB(2, 2));
+    q_(3) = theta(0) + std::remainder(yaw - theta(0), 2.0 * M_PI);
+    q_(4) = pitch;
+    q_(5) = theta(2) + std::remainder(roll - theta(2), 2.0 * M_PI);
+    v_.segment<3>(3) += imu_true.quat_WI.toRotationMatrix() * (sensors.imu.omega_I - imu_true.omega_I);
+  }
+
+  void writeCsvHeader(std::FILE* f) const {
+    std::fputs("t,gait,cmd_vx,cmd_vy,cmd_wz,px,py,pz,yaw,pitch,roll,vx,vy,vz,wx,wy,wz,"
+               "vx_heading,vy_heading",
+               f);
+    const char* legs[] = {"LF", "RF", "LH", "RH"};
+    const char* joints[] = {"HAA", "HFE", "KFE"};
+    for (const char* prefix : {"q", "v", "tau"}) {
+      for (const char* leg : legs) {
+        for (const char* joint : joints) std::fprintf(f, ",%s_%s_%s", prefix, leg, joint);
+      }
+    }
+    for (const char* prefix : {"contact_plan", "contact_sim"}) {
+      for (const char* leg : legs) std::fprintf(f, ",%s_%s", prefix, leg);
+    }
+    for (const char* prefix : {"f_plan", "f_sim"}) {
+      for (const char* leg : legs) {
+        for (const char* axis : {"x", "y", "z"}) std::fprintf(f, ",%s_%s_%s", prefix, leg, axis);
+      }
+    }
+    std::fputs(",solve_ms,sqp_status,mpc_status,wbc_status\n", f);
+  }
+
+  void writeCsvRow(std::FILE* f, const RunSample& s, const std::string& gait,
+                   WbcStatus wbc_status) const {
+    const double c = std::cos(s.theta_WB(0)), sn = std::sin(s.theta_WB(0));
+    std::fprintf(f, "%.4f,%s,%.4g,%.4g,%.4g,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,"
+                 "%.4f,%.4f,%.4f,%.4f",
+                 s.t, gait.c_str(), s.command.x(), s.command.y(), s.command.z(), s.p_WB.x(),
+                 s.p_WB.y(), s.p_WB.z(), s.theta_WB(0), s.theta_WB(1), s.theta_WB(2), s.v_WB.x(),
+                 s.v_WB.y(), s.v_WB.z(), s.omega_W.x(), s.omega_W.y(), s.omega_W.z(),
+                 c * s.v_WB.x() + sn * s.v_WB.y(), -sn * s.v_WB.x() + c * s.v_WB.y());
+    const auto& qj = sim_.jointPositions();
+    const auto& vj = sim_.jointVelocities();
+    const auto& tau = sim_.appliedTorques();
+    for (int j = 0; j < kNumJoints; ++j) std::fprintf(f, ",%.4f", qj(j));
+    for (int j = 0; j < kNumJoints; ++j) std::fprintf(f, ",%.4f", vj(j));
+    for (int j = 0; j < kNumJoints; ++j) std::fprintf(f, ",%.3f", tau(j));
+    const WbcInfo& info = wbc_.info();
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      std::fprintf(f, ",%d", info.planned_contacts.inContact(leg) ? 1 : 0);
+    }
+    const SimContacts& contacts = sim_.contacts();
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      std::fprintf(f, ",%d", contacts.foot_in_contact[static_cast<std::size_t>(leg)] ? 1 : 0);
+    }
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const auto fp = info.u.segment<3>(input_index::contactForce(leg));
+      std::fprintf(f, ",%.2f,%.2f,%.2f", fp.x(), fp.y(), fp.z());
+    }
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      const Eigen::Vector3d& fs = contacts.f_W[static_cast<std::size_t>(leg)];
+      std::fprintf(f, ",%.2f,%.2f,%.2f", fs.x(), fs.y(), fs.z());
+    }
+    const MpcUpdateInfo& mpc = mpc_.info();
+    std::fprintf(f, ",%.3f,%s,%s,%s\n", mpc.solve_ms, to_string(mpc.sqp_status).c_str(),
+                 to_string(mpc.status), to_string(wbc_status));
+  }
+
+  ClosedLoopConfig config_;
+  RobotModel model_;
+  Mpc mpc_;
+  WholeBodyController wbc_;
+  MujocoSim sim_;
+  PolicyDelay delay_;
+  Eigen::VectorXd q_, v_;
+};
+
+}  // namespace legged_nmpc

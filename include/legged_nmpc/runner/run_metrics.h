@@ -1,0 +1,91 @@
+#pragma once
+/// @file run_metrics.h
+/// What a closed-loop run is judged by (issue 5's metrics.json): fall detection, velocity
+/// tracking in the heading frame, base height/attitude, drift, solve times, SQP failures,
+/// friction margin, torque saturation. Computed from one RunSample per control step, so the
+/// same code scores a real run and a synthetic log in the tests.
+
+#include <Eigen/Core>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace legged_nmpc {
+
+/// One control step (1 kHz) of a run, after the simulator step.
+struct RunSample {
+  double t = 0.0;                                    ///< s
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();    ///< base position (m)
+  Eigen::Vector3d theta_WB = Eigen::Vector3d::Zero();  ///< ZYX (yaw, pitch, roll) (rad)
+  Eigen::Vector3d v_WB = Eigen::Vector3d::Zero();    ///< base linear velocity, world (m/s)
+  Eigen::Vector3d omega_W = Eigen::Vector3d::Zero();  ///< base angular velocity, world (rad/s)
+  Eigen::Vector3d command = Eigen::Vector3d::Zero();  ///< (vx, vy, wz) in force, heading frame
+  double command_start = 0.0;   ///< s, when the command entry in force began
+  int non_foot_contacts = 0;    ///< robot bodies other than the feet touching the floor
+  /// min over feet in contact of 1 − ‖f_t‖ / (μ f_n) (1 = pure normal force, 0 = at the cone
+  /// edge, i.e. sliding); NaN if no foot is in contact.
+  double friction_margin = std::numeric_limits<double>::quiet_NaN();
+  int saturated_joints = 0;     ///< joints at the torque limit (0..12)
+  bool mpc_updated = false;     ///< an MPC update ran at this step
+  double solve_ms = 0.0;        ///< its SQP wall time (ms) if mpc_updated
+  bool sqp_failed = false;      ///< its status was not usable (if mpc_updated)
+};
+
+/// Fall criteria (issue 5): base height < 0.35 m, |roll| or |pitch| > 0.6 rad, or a body other
+/// than a foot touching the floor.
+struct FallCriteria {
+  double min_base_height = 0.35;  ///< m
+  double max_abs_tilt = 0.6;      ///< rad (roll and pitch)
+};
+
+/// Why @p s counts as a fall ("" = it does not).
+std::string fallReason(const RunSample& s, const FallCriteria& criteria = {});
+
+/// Options of computeMetrics.
+struct MetricsOptions {
+  /// Tracking windows start this long after each command change (s).
+  double settle_time = 1.5;
+  FallCriteria fall;
+};
+
+/// min / mean / max.
+struct Range {
+  double min = 0.0, mean = 0.0, max = 0.0;
+};
+
+/// The contents of metrics.json.
+struct RunMetrics {
+  bool fell = false;
+  double fall_time = -1.0;           ///< s (−1 if no fall)
+  std::string fall_reason;           ///< "" if no fall
+  double sim_time = 0.0;             ///< s simulated
+  double wall_time = 0.0;            ///< s
+  double real_time_factor = 0.0;     ///< sim_time / wall_time
+  /// Mean (vx, vy, wz) in the heading frame over the tracking windows (NaN if there are none).
+  Eigen::Vector3d mean_velocity = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  /// RMS of (v − command) over the same windows (NaN if none).
+  Eigen::Vector3d velocity_tracking_rmse =
+      Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double tracking_window_time = 0.0;  ///< s covered by the tracking windows
+  Range base_height;                  ///< m
+  double max_abs_roll = 0.0;          ///< rad
+  double max_abs_pitch = 0.0;         ///< rad
+  double distance_travelled = 0.0;    ///< m, horizontal path length of the base
+  Eigen::Vector2d final_displacement = Eigen::Vector2d::Zero();  ///< m, xy end − start
+  double max_horizontal_drift = 0.0;  ///< m, max ‖p_xy(t) − p_xy(0)‖
+  double final_yaw_change = 0.0;      ///< rad, yaw end − start
+  double solve_p50 = 0.0, solve_p99 = 0.0, solve_max = 0.0;  ///< mpc_solve_ms (ms)
+  int mpc_updates = 0;
+  int sqp_failures = 0;
+  double min_friction_margin = std::numeric_limits<double>::quiet_NaN();
+  double torque_saturation_fraction = 0.0;  ///< saturated joint samples / all joint samples
+};
+
+/// Scores @p samples (in time order, at least one); @p wall_time in s.
+RunMetrics computeMetrics(const std::vector<RunSample>& samples, double wall_time,
+                          const MetricsOptions& options = {});
+
+/// metrics.json text (NaN written as null).
+std::string metricsToJson(const RunMetrics& m);
+
+}  // namespace legged_nmpc

@@ -1,0 +1,83 @@
+/// @file mpc_settings.cpp
+/// Strict reader of config/anymal_c/mpc.yaml (mpc_settings.h).
+
+#include "legged_nmpc/mpc/mpc_settings.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "legged_nmpc/ocp/task_settings.h"
+
+namespace legged_nmpc {
+
+const char* to_string(LatencyMode mode) {
+  switch (mode) {
+    case LatencyMode::kFixed: return "fixed";
+    case LatencyMode::kMeasured: return "measured";
+  }
+  return "unknown";
+}
+
+LatencyMode parseLatencyMode(const std::string& name) {
+  if (name == "fixed") return LatencyMode::kFixed;
+  if (name == "measured") return LatencyMode::kMeasured;
+  throw std::invalid_argument("unknown latency mode '" + name + "' (known: fixed, measured)");
+}
+
+void MpcSettings::validate() const {
+  if (!(std::isfinite(rate_hz) && rate_hz > 0.0 && rate_hz <= 1000.0)) {
+    throw std::invalid_argument("MpcSettings: rate_hz = " + std::to_string(rate_hz) +
+                                " must be in (0, 1000] (the loop runs at 1 kHz)");
+  }
+  if (sqp_iterations < 1) {
+    throw std::invalid_argument("MpcSettings: sqp_iterations must be >= 1");
+  }
+  if (initial_sqp_iterations < 1) {
+    throw std::invalid_argument("MpcSettings: initial_sqp_iterations must be >= 1");
+  }
+  if (num_threads < 1) throw std::invalid_argument("MpcSettings: num_threads must be >= 1");
+  if (!(std::isfinite(latency_ms) && latency_ms >= 0.0)) {
+    throw std::invalid_argument("MpcSettings: latency_ms must be finite and >= 0");
+  }
+  if (initial_gait.empty()) throw std::invalid_argument("MpcSettings: initial_gait is empty");
+}
+
+MpcSettings loadMpcSettings(const ConfigNode& node) {
+  node.expectKeys({"rate_hz", "sqp_iterations", "initial_sqp_iterations", "num_threads",
+                   "dynamics", "feedback_gains", "latency_mode", "latency_ms", "initial_gait"});
+  MpcSettings s;
+  s.rate_hz = node.get<double>("rate_hz");
+  s.sqp_iterations = node.get<int>("sqp_iterations");
+  s.initial_sqp_iterations = node.get<int>("initial_sqp_iterations");
+  s.num_threads = node.get<int>("num_threads");
+  s.feedback_gains = node.get<bool>("feedback_gains");
+  s.latency_ms = node.get<double>("latency_ms");
+  s.initial_gait = node.get<std::string>("initial_gait");
+  try {
+    s.dynamics = parseCentroidalModelKind(node.get<std::string>("dynamics"));
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(node.where("dynamics") + ": " + e.what());
+  }
+  try {
+    s.latency_mode = parseLatencyMode(node.get<std::string>("latency_mode"));
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(node.where("latency_mode") + ": " + e.what());
+  }
+  try {
+    s.validate();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(node.where() + ": " + e.what());
+  }
+  return s;
+}
+
+MpcSettings loadMpcSettings(const std::string& path) {
+  return loadMpcSettings(ConfigNode::loadFile(path));
+}
+
+}  // namespace legged_nmpc

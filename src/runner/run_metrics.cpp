@@ -1,0 +1,172 @@
+/// @file run_metrics.cpp
+/// Metrics of a closed-loop run (run_metrics.h).
+
+#include "legged_nmpc/runner/run_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+namespace legged_nmpc {
+namespace {
+
+double percentile(std::vector<double> values, double p) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  // Nearest rank: the smallest value with at least p of the samples at or below it.
+  const double rank = std::ceil(p * static_cast<double>(values.size()));
+  const std::size_t i = static_cast<std::size_t>(std::max(1.0, rank)) - 1;
+  return values[std::min(i, values.size() - 1)];
+}
+
+std::string number(double x) {
+  if (!std::isfinite(x)) return "null";
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.6g", x);
+  return buffer;
+}
+
+std::string vector3(const Eigen::Vector3d& v) {
+  return "[" + number(v.x()) + ", " + number(v.y()) + ", " + number(v.z()) + "]";
+}
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+std::string fallReason(const RunSample& s, const FallCriteria& criteria) {
+  if (!s.p_WB.allFinite() || !s.theta_WB.allFinite()) return "non-finite base state";
+  if (s.p_WB.z() < criteria.min_base_height) {
+    return "base height " + number(s.p_WB.z()) + " m < " + number(criteria.min_base_height);
+  }
+  if (std::abs(s.theta_WB(2)) > criteria.max_abs_tilt) {
+    return "|roll| " + number(std::abs(s.theta_WB(2))) + " rad > " + number(criteria.max_abs_tilt);
+  }
+  if (std::abs(s.theta_WB(1)) > criteria.max_abs_tilt) {
+    return "|pitch| " + number(std::abs(s.theta_WB(1))) + " rad > " +
+           number(criteria.max_abs_tilt);
+  }
+  if (s.non_foot_contacts > 0) {
+    return std::to_string(s.non_foot_contacts) + " non-foot contact(s) with the floor";
+  }
+  return "";
+}
+
+RunMetrics computeMetrics(const std::vector<RunSample>& samples, double wall_time,
+                          const MetricsOptions& options) {
+  if (samples.empty()) throw std::invalid_argument("computeMetrics: no samples");
+  RunMetrics m;
+  const RunSample& first = samples.front();
+  m.sim_time = samples.back().t;
+  m.wall_time = wall_time;
+  m.real_time_factor = wall_time > 0.0 ? m.sim_time / wall_time : 0.0;
+  m.base_height.min = m.base_height.max = first.p_WB.z();
+  double height_sum = 0.0;
+  Eigen::Vector3d v_sum = Eigen::Vector3d::Zero(), e_sq_sum = Eigen::Vector3d::Zero();
+  int window_samples = 0;
+  std::vector<double> solve;
+  long saturated = 0;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const RunSample& s = samples[i];
+    if (!m.fell) {
+      const std::string reason = fallReason(s, options.fall);
+      if (!reason.empty()) {
+        m.fell = true;
+        m.fall_time = s.t;
+        m.fall_reason = reason;
+      }
+    }
+    const double z = s.p_WB.z();
+    m.base_height.min = std::min(m.base_height.min, z);
+    m.base_height.max = std::max(m.base_height.max, z);
+    height_sum += z;
+    m.max_abs_roll = std::max(m.max_abs_roll, std::abs(s.theta_WB(2)));
+    m.max_abs_pitch = std::max(m.max_abs_pitch, std::abs(s.theta_WB(1)));
+    if (i > 0) m.distance_travelled += (s.p_WB - samples[i - 1].p_WB).head<2>().norm();
+    m.max_horizontal_drift =
+        std::max(m.max_horizontal_drift, (s.p_WB - first.p_WB).head<2>().norm());
+    if (std::isfinite(s.friction_margin)) {
+      m.min_friction_margin = std::isfinite(m.min_friction_margin)
+                                  ? std::min(m.min_friction_margin, s.friction_margin)
+                                  : s.friction_margin;
+    }
+    saturated += s.saturated_joints;
+    if (s.mpc_updated) {
+      ++m.mpc_updates;
+      solve.push_back(s.solve_ms);
+      if (s.sqp_failed) ++m.sqp_failures;
+    }
+    // Tracking windows: a non-zero command held for longer than the settle time.
+    const bool moving = s.command.x() != 0.0 || s.command.y() != 0.0 || s.command.z() != 0.0;
+    if (moving && s.t - s.command_start >= options.settle_time) {
+      const double yaw = s.theta_WB(0);
+      const double c = std::cos(yaw), sn = std::sin(yaw);
+      // World → heading frame (rotation by −yaw about z).
+      const Eigen::Vector3d v_h(c * s.v_WB.x() + sn * s.v_WB.y(),
+                                -sn * s.v_WB.x() + c * s.v_WB.y(), s.omega_W.z());
+      v_sum += v_h;
+      e_sq_sum += (v_h - s.command).cwiseAbs2();
+      ++window_samples;
+    }
+  }
+  const double n = static_cast<double>(samples.size());
+  m.base_height.mean = height_sum / n;
+  m.final_displacement = (samples.back().p_WB - first.p_WB).head<2>();
+  m.final_yaw_change = samples.back().theta_WB(0) - first.theta_WB(0);
+  if (window_samples > 0) {
+    m.mean_velocity = v_sum / window_samples;
+    m.velocity_tracking_rmse = (e_sq_sum / window_samples).cwiseSqrt();
+    // Samples are one control step apart: the window time is their count times the step.
+    const double dt = samples.size() > 1 ? (samples.back().t - first.t) / (n - 1.0) : 0.0;
+    m.tracking_window_time = window_samples * dt;
+  }
+  m.solve_p50 = percentile(solve, 0.50);
+  m.solve_p99 = percentile(solve, 0.99);
+  m.solve_max = solve.empty() ? 0.0 : *std::max_element(solve.begin(), solve.end());
+  m.torque_saturation_fraction = static_cast<double>(saturated) / (12.0 * n);
+  return m;
+}
+
+std::string metricsToJson(const RunMetrics& m) {
+  std::string j = "{\n";
+  auto field = [&j](const std::string& key, const std::string& value, bool last = false) {
+    j += "  " + quoted(key) + ": " + value + (last ? "\n" : ",\n");
+  };
+  field("fell", m.fell ? "true" : "false");
+  field("fall_time", m.fell ? number(m.fall_time) : "null");
+  field("fall_reason", quoted(m.fall_reason));
+  field("sim_time", number(m.sim_time));
+  field("wall_time", number(m.wall_time));
+  field("real_time_factor", number(m.real_time_factor));
+  field("mean_velocity", vector3(m.mean_velocity));
+  field("velocity_tracking_rmse", vector3(m.velocity_tracking_rmse));
+  field("tracking_window_time", number(m.tracking_window_time));
+  field("base_height", "{\"min\": " + number(m.base_height.min) + ", \"mean\": " +
+                           number(m.base_height.mean) + ", \"max\": " +
+                           number(m.base_height.max) + "}");
+  field("max_abs_roll", number(m.max_abs_roll));
+  field("max_abs_pitch", number(m.max_abs_pitch));
+  field("distance_travelled", number(m.distance_travelled));
+  field("final_displacement",
+        "[" + number(m.final_displacement.x()) + ", " + number(m.final_displacement.y()) + "]");
+  field("max_horizontal_drift", number(m.max_horizontal_drift));
+  field("final_yaw_change", number(m.final_yaw_change));
+  field("mpc_solve_ms", "{\"p50\": " + number(m.solve_p50) + ", \"p99\": " +
+                            number(m.solve_p99) + ", \"max\": " + number(m.solve_max) + "}");
+  field("mpc_updates", std::to_string(m.mpc_updates));
+  field("sqp_failures", std::to_string(m.sqp_failures));
+  field("min_friction_margin", number(m.min_friction_margin));
+  field("torque_saturation_fraction", number(m.torque_saturation_fraction), true);
+  return j + "}\n";
+}
+
+}  // namespace legged_nmpc
