@@ -1,0 +1,362 @@
+/// @file mujoco_sim.cpp
+/// ROS node `mujoco_sim`: a thin shell around legged_nmpc::MujocoSim (the simulator of the
+/// scenario runner). It owns the simulated time and publishes it on /clock; the other nodes run
+/// with use_sim_time.
+///
+/// Publishes (every step): /clock, robot_state (legged_nmpc/RobotState: q, v in the project's
+/// coordinates, the torque used and where it came from). At ~publish_rate: joint_states
+/// (sensor_msgs/JointState, encoders), imu (sensor_msgs/Imu), odom (nav_msgs/Odometry, ground
+/// truth, world -> base), foot_contacts (legged_nmpc/FootContacts) and the tf world -> base.
+/// Subscribes: joint_torques (legged_nmpc/JointTorqueCommand).
+/// Services: ~reset (legged_nmpc/ResetRobot), ~push (legged_nmpc/ApplyPush).
+///
+/// Pacing (~pacing):
+///  * realtime: one step per millisecond of wall time; each step applies the latest command if
+///    it is finite, has 12 efforts and is at most ~torque_timeout old (sim time), otherwise the
+///    joints are damped (tau = -~damping v_j) and a throttled error says why.
+///  * lockstep: the sim advances only once a command stamped with the CURRENT sim time arrived
+///    (a controller answers every state it receives), so a run does not depend on wall-clock
+///    timing. A rejected (NaN, wrong size) command counts as an answer and is damped. While it
+///    waits the node republishes the current state (~lockstep_republish_period, wall s) so that a
+///    controller that subscribed late still gets it.
+///
+/// Parameters (private): scene (MJCF, default urdf/scene.xml of the package), robot_yaml
+/// (standing posture, default config/anymal_c/robot.yaml), pacing (realtime), torque_timeout
+/// (0.01 s), damping (5 N m s/rad), publish_rate (100 Hz), floor_friction (0.8), sensor_noise
+/// (false), noise_seed (1), actuation_delay_steps (0), x, y, yaw (initial pose; 0).
+
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+
+#include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/JointState.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <legged_nmpc/ApplyPush.h>
+#include <legged_nmpc/FootContacts.h>
+#include <legged_nmpc/JointTorqueCommand.h>
+#include <legged_nmpc/ResetRobot.h>
+#include <legged_nmpc/RobotState.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "conversions.h"
+#include "legged_nmpc/model/leg_frames.h"
+#include "legged_nmpc/sim/mujoco_sim.h"
+
+namespace legged_nmpc {
+namespace {
+
+using Vector12 = Eigen::Matrix<double, 12, 1>;
+
+class MujocoSimNode {
+ public:
+  MujocoSimNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh) {
+    const std::string source_dir = LEGGED_NMPC_SOURCE_DIR;
+    std::string scene = pnh.param<std::string>("scene", source_dir + "/urdf/scene.xml");
+    const std::string robot_yaml =
+        pnh.param<std::string>("robot_yaml", source_dir + "/config/anymal_c/robot.yaml");
+    const std::string pacing = pnh.param<std::string>("pacing", "realtime");
+    if (pacing != "realtime" && pacing != "lockstep") {
+      throw std::invalid_argument("~pacing is '" + pacing + "', expected realtime or lockstep");
+    }
+    lockstep_ = pacing == "lockstep";
+    torque_timeout_ = pnh.param("torque_timeout", 0.01);
+    damping_ = pnh.param("damping", 5.0);
+    const double publish_rate = pnh.param("publish_rate", 100.0);
+    republish_period_ = pnh.param("lockstep_republish_period", 0.1);
+    x0_ = pnh.param("x", 0.0);
+    y0_ = pnh.param("y", 0.0);
+    yaw0_ = pnh.param("yaw", 0.0);
+
+    SimSettings settings;
+    settings.floor_friction = pnh.param("floor_friction", settings.floor_friction);
+    settings.sensor_noise = pnh.param("sensor_noise", settings.sensor_noise);
+    settings.noise_seed = static_cast<std::uint64_t>(pnh.param("noise_seed", 1));
+    settings.actuation_delay_steps =
+        pnh.param("actuation_delay_steps", settings.actuation_delay_steps);
+    sim_ = std::make_unique<MujocoSim>(scene, settings);
+    q_stand_ = loadLegFrames(robot_yaml).default_joint_positions;
+    sim_->resetStanding(q_stand_, x0_, y0_, yaw0_);
+    publish_every_ = std::max(1, static_cast<int>(std::lround(1.0 / (publish_rate *
+                                                                      sim_->timestep()))));
+
+    joint_names_ = ros_conversions::jointNames();
+    clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    state_pub_ = nh.advertise<RobotState>("robot_state", 10);
+    joint_pub_ = nh.advertise<sensor_msgs::JointState>("joint_states", 10);
+    imu_pub_ = nh.advertise<sensor_msgs::Imu>("imu", 10);
+    odom_pub_ = nh.advertise<nav_msgs::Odometry>("odom", 10);
+    contact_pub_ = nh.advertise<FootContacts>("foot_contacts", 10);
+    torque_sub_ = nh.subscribe("joint_torques", 10, &MujocoSimNode::onTorques, this,
+                               ros::TransportHints().tcpNoDelay());
+    reset_srv_ = pnh.advertiseService("reset", &MujocoSimNode::onReset, this);
+    push_srv_ = pnh.advertiseService("push", &MujocoSimNode::onPush, this);
+
+    joint_msg_.name = joint_names_;
+    joint_msg_.position.resize(12);
+    joint_msg_.velocity.resize(12);
+    joint_msg_.effort.resize(12);
+    contact_msg_.header.frame_id = "world";
+    for (const char* leg : kLegNames) contact_msg_.foot.push_back(std::string(leg) + "_FOOT");
+    contact_msg_.in_contact.resize(4);
+    contact_msg_.force.resize(4);
+    ROS_INFO("mujoco_sim: %s, %s pacing, dt %.4f s, torque timeout %.3f s", scene.c_str(),
+             pacing.c_str(), sim_->timestep(), torque_timeout_);
+  }
+
+  /// Runs until shutdown.
+  void run() {
+    publishState();
+    ros::WallTime next = ros::WallTime::now();
+    ros::WallTime last_publish = next;
+    const ros::WallDuration dt(sim_->timestep());
+    while (ros::ok()) {
+      if (lockstep_) {
+        // Wait for the answer to the current state.
+        while (ros::ok() && !answered_) {
+          ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.0005));
+          const ros::WallTime now = ros::WallTime::now();
+          if (!answered_ && (now - last_publish).toSec() > republish_period_) {
+            publishState();
+            last_publish = now;
+          }
+        }
+        if (!ros::ok()) break;
+      } else {
+        ros::getGlobalCallbackQueue()->callAvailable();
+      }
+      stepOnce();
+      publishState();
+      last_publish = ros::WallTime::now();
+      if (!lockstep_) {
+        next += dt;
+        const ros::WallTime now = ros::WallTime::now();
+        if (next > now) {
+          (next - now).sleep();
+        } else if ((now - next).toSec() > 0.1) {
+          next = now;  // far behind (debugger, overloaded machine): do not try to catch up
+        }
+      }
+    }
+  }
+
+ private:
+  ros::Time stamp() const { return ros::Time(time_offset_ + sim_->time()); }
+
+  void onTorques(const JointTorqueCommand::ConstPtr& msg) {
+    if (lockstep_ && msg->header.stamp != stamp()) return;  // answer to an older state
+    const std::string error = ros_conversions::torquesFromMsg(*msg, joint_names_, &tau_command_);
+    if (!error.empty()) {
+      ROS_ERROR_THROTTLE(1.0, "mujoco_sim: torque command rejected (%s): damping the joints",
+                         error.c_str());
+      command_state_ = RobotState::TORQUE_DAMPING_REJECTED;
+    } else {
+      command_state_ = RobotState::TORQUE_COMMAND;
+      command_stamp_ = msg->header.stamp;
+    }
+    have_command_ = true;
+    answered_ = true;
+  }
+
+  bool onReset(ResetRobot::Request& req, ResetRobot::Response& res) {
+    if (!std::isfinite(req.x) || !std::isfinite(req.y) || !std::isfinite(req.yaw)) {
+      res.success = false;
+      res.message = "x, y and yaw must be finite";
+      return true;
+    }
+    // MujocoSim restarts at t = 0; the ROS clock must never jump back.
+    time_offset_ += sim_->time() + sim_->timestep();
+    sim_->resetStanding(q_stand_, req.x, req.y, req.yaw);
+    have_command_ = false;
+    command_state_ = RobotState::TORQUE_DAMPING_NO_COMMAND;
+    answered_ = false;
+    publishState();
+    res.success = true;
+    res.message = "reset standing at t = " + std::to_string(stamp().toSec()) + " s";
+    ROS_INFO("mujoco_sim: %s", res.message.c_str());
+    return true;
+  }
+
+  bool onPush(ApplyPush::Request& req, ApplyPush::Response& res) {
+    try {
+      sim_->applyPush(Eigen::Vector3d(req.force.x, req.force.y, req.force.z),
+                      Eigen::Vector3d(req.torque.x, req.torque.y, req.torque.z), req.duration);
+      res.success = true;
+      res.message = "push applied for " + std::to_string(sim_->pushStepsRemaining()) + " steps";
+    } catch (const std::exception& e) {
+      res.success = false;
+      res.message = e.what();
+    }
+    return true;
+  }
+
+  // Chooses the torque of this step (command or damping) and steps the simulator.
+  void stepOnce() {
+    std::uint8_t source = command_state_;
+    if (!have_command_) {
+      source = RobotState::TORQUE_DAMPING_NO_COMMAND;
+    } else if (source == RobotState::TORQUE_COMMAND && !lockstep_ &&
+               (stamp() - command_stamp_).toSec() > torque_timeout_) {
+      source = RobotState::TORQUE_DAMPING_STALE;
+      ROS_ERROR_THROTTLE(1.0,
+                         "mujoco_sim: the latest torque command is %.3f s old (timeout %.3f s): "
+                         "damping the joints",
+                         (stamp() - command_stamp_).toSec(), torque_timeout_);
+    }
+    if (source == RobotState::TORQUE_COMMAND) {
+      tau_ = tau_command_;
+    } else {
+      tau_ = -damping_ * sim_->jointVelocities();
+    }
+    torque_source_ = source;
+    const SimStatus status = sim_->step(tau_);
+    if (status == SimStatus::kUnstable) {
+      ROS_ERROR_THROTTLE(1.0, "mujoco_sim: MuJoCo reported an unstable simulation and reset it");
+    }
+    answered_ = false;
+    ++steps_;
+  }
+
+  void publishState() {
+    const ros::Time t = stamp();
+    rosgraph_msgs::Clock clock;
+    clock.clock = t;
+    clock_pub_.publish(clock);
+
+    const SimState& s = sim_->state();
+    const SimContacts& contacts = sim_->contacts();
+    state_msg_.header.stamp = t;
+    state_msg_.header.frame_id = "world";
+    for (int i = 0; i < 18; ++i) {
+      state_msg_.q[i] = s.q(i);
+      state_msg_.v[i] = s.v(i);
+    }
+    for (int i = 0; i < 12; ++i) state_msg_.tau[i] = tau_(i);
+    state_msg_.torque_source = torque_source_;
+    for (int leg = 0; leg < 4; ++leg) state_msg_.foot_contact[leg] = contacts.foot_in_contact[leg];
+    state_msg_.non_foot_contacts = contacts.non_foot_contacts;
+    state_pub_.publish(state_msg_);
+
+    if (steps_ % publish_every_ != 0 && steps_ != 0) return;
+    const SimSensors& sensors = sim_->sensors();
+    const SimBaseState& base = sim_->base();
+    joint_msg_.header.stamp = t;
+    for (int i = 0; i < 12; ++i) {
+      joint_msg_.position[i] = sensors.q_joints(i);
+      joint_msg_.velocity[i] = sensors.v_joints(i);
+      joint_msg_.effort[i] = sim_->appliedTorques()(i);
+    }
+    joint_pub_.publish(joint_msg_);
+
+    sensor_msgs::Imu imu;
+    imu.header.stamp = t;
+    imu.header.frame_id = "base";
+    imu.orientation.w = sensors.imu.quat_WI.w();
+    imu.orientation.x = sensors.imu.quat_WI.x();
+    imu.orientation.y = sensors.imu.quat_WI.y();
+    imu.orientation.z = sensors.imu.quat_WI.z();
+    imu.angular_velocity.x = sensors.imu.omega_I.x();
+    imu.angular_velocity.y = sensors.imu.omega_I.y();
+    imu.angular_velocity.z = sensors.imu.omega_I.z();
+    imu.linear_acceleration.x = sensors.imu.acc_I.x();
+    imu.linear_acceleration.y = sensors.imu.acc_I.y();
+    imu.linear_acceleration.z = sensors.imu.acc_I.z();
+    imu_pub_.publish(imu);
+
+    // Ground truth. nav_msgs/Odometry's twist is in the child frame (base).
+    nav_msgs::Odometry odom;
+    odom.header.stamp = t;
+    odom.header.frame_id = "world";
+    odom.child_frame_id = "base";
+    odom.pose.pose.position.x = base.p_WB.x();
+    odom.pose.pose.position.y = base.p_WB.y();
+    odom.pose.pose.position.z = base.p_WB.z();
+    odom.pose.pose.orientation.w = base.quat_WB.w();
+    odom.pose.pose.orientation.x = base.quat_WB.x();
+    odom.pose.pose.orientation.y = base.quat_WB.y();
+    odom.pose.pose.orientation.z = base.quat_WB.z();
+    const Eigen::Vector3d v_B = base.quat_WB.conjugate() * base.v_WB;
+    odom.twist.twist.linear.x = v_B.x();
+    odom.twist.twist.linear.y = v_B.y();
+    odom.twist.twist.linear.z = v_B.z();
+    odom.twist.twist.angular.x = base.omega_WB_B.x();
+    odom.twist.twist.angular.y = base.omega_WB_B.y();
+    odom.twist.twist.angular.z = base.omega_WB_B.z();
+    odom_pub_.publish(odom);
+
+    geometry_msgs::TransformStamped tf;
+    tf.header = odom.header;
+    tf.child_frame_id = "base";
+    tf.transform.translation.x = base.p_WB.x();
+    tf.transform.translation.y = base.p_WB.y();
+    tf.transform.translation.z = base.p_WB.z();
+    tf.transform.rotation = odom.pose.pose.orientation;
+    tf_broadcaster_.sendTransform(tf);
+
+    contact_msg_.header.stamp = t;
+    for (int leg = 0; leg < 4; ++leg) {
+      contact_msg_.in_contact[leg] = contacts.foot_in_contact[leg];
+      contact_msg_.force[leg].x = contacts.f_W[leg].x();
+      contact_msg_.force[leg].y = contacts.f_W[leg].y();
+      contact_msg_.force[leg].z = contacts.f_W[leg].z();
+    }
+    contact_pub_.publish(contact_msg_);
+  }
+
+  ros::NodeHandle nh_;
+  std::unique_ptr<MujocoSim> sim_;
+  Eigen::VectorXd q_stand_;
+  std::vector<std::string> joint_names_;
+  bool lockstep_ = false;
+  double torque_timeout_ = 0.01;
+  double damping_ = 5.0;
+  double republish_period_ = 0.1;
+  double x0_ = 0.0, y0_ = 0.0, yaw0_ = 0.0;
+  int publish_every_ = 10;
+  double time_offset_ = 0.0;
+  long steps_ = 0;
+
+  // Latest command.
+  bool have_command_ = false;
+  bool answered_ = false;
+  std::uint8_t command_state_ = RobotState::TORQUE_DAMPING_NO_COMMAND;
+  ros::Time command_stamp_;
+  Vector12 tau_command_ = Vector12::Zero();
+  Vector12 tau_ = Vector12::Zero();
+  std::uint8_t torque_source_ = RobotState::TORQUE_DAMPING_NO_COMMAND;
+
+  ros::Publisher clock_pub_, state_pub_, joint_pub_, imu_pub_, odom_pub_, contact_pub_;
+  ros::Subscriber torque_sub_;
+  ros::ServiceServer reset_srv_, push_srv_;
+  tf2_ros::TransformBroadcaster tf_broadcaster_;
+  RobotState state_msg_;
+  sensor_msgs::JointState joint_msg_;
+  FootContacts contact_msg_;
+};
+
+}  // namespace
+}  // namespace legged_nmpc
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "mujoco_sim");
+  ros::NodeHandle nh;
+  ros::NodeHandle pnh("~");
+  try {
+    legged_nmpc::MujocoSimNode node(nh, pnh);
+    node.run();
+  } catch (const std::exception& e) {
+    ROS_FATAL("mujoco_sim: %s", e.what());
+    return 1;
+  }
+  return 0;
+}
