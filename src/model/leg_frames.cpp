@@ -20,10 +20,9 @@ LegFrames loadLegFrames(const ConfigNode& root) {
   LegFrames legs;
   const std::string urdf = root.get<std::string>("urdf");
   const std::filesystem::path urdf_path(urdf);
+  const std::filesystem::path yaml_dir = std::filesystem::path(root.file()).parent_path();
   legs.urdf_path =
-      urdf_path.is_absolute()
-          ? urdf
-          : (std::filesystem::path(root.file()).parent_path() / urdf_path).lexically_normal().string();
+      urdf_path.is_absolute() ? urdf : (yaml_dir / urdf_path).lexically_normal().string();
   legs.base_link = root.get<std::string>("base_link");
 
   const ConfigNode leg_list = root.child("legs");

@@ -75,10 +75,10 @@ RobotModel::RobotModel(RobotModelDescription desc)
       const int b = 1 + legJoint(leg, k);
       const int expected_parent = k == 0 ? 0 : b - 1;
       if (bodies_[b].parent != expected_parent) {
+        const std::string expected =
+            k == 0 ? std::string("the base") : "joint '" + joint_names_[b - 2] + "'";
         fail(source_, "leg '" + leg_names_[leg] + "': joint '" + joint_names_[b - 1] +
-                          "' must hang from " +
-                          (k == 0 ? std::string("the base") : "joint '" + joint_names_[b - 2] + "'") +
-                          " (hip-to-foot chain)");
+                          "' must hang from " + expected + " (hip-to-foot chain)");
       }
     }
     const auto it = frame_index_.find(desc.foot_frames[leg]);

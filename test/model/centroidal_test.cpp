@@ -60,7 +60,8 @@ TEST(Centroidal, CenterOfMassVelocityMatchesFiniteDifferences) {
   for (int trial = 0; trial < 100; ++trial) {
     const Eigen::VectorXd q = randomConfiguration(model, rng);
     const Eigen::VectorXd v = randomVector(model.nv(), rng);
-    const Eigen::Vector3d c_plus = centerOfMass(model, data, integrateConfiguration(model, q, v, eps));
+    const Eigen::Vector3d c_plus =
+        centerOfMass(model, data, integrateConfiguration(model, q, v, eps));
     const Eigen::Vector3d c_minus =
         centerOfMass(model, data, integrateConfiguration(model, q, v, -eps));
     centerOfMass(model, data, q, v);

@@ -90,8 +90,10 @@ TEST(Kinematics, FootJacobiansMatchFiniteDifferencesOnTheManifold) {
       Eigen::Matrix<double, 6, 1> twist_fd;
       twist_fd.head<3>() = (plus.p - minus.p) / (2 * eps);
       // w^ = dR/dt R^T
-      const Eigen::Matrix3d W = (plus.R - minus.R) / (2 * eps) * framePlacement(model, data, id).R.transpose();
-      twist_fd.tail<3>() = Eigen::Vector3d(W(2, 1) - W(1, 2), W(0, 2) - W(2, 0), W(1, 0) - W(0, 1)) / 2;
+      const Eigen::Matrix3d W =
+          (plus.R - minus.R) / (2 * eps) * framePlacement(model, data, id).R.transpose();
+      twist_fd.tail<3>() =
+          Eigen::Vector3d(W(2, 1) - W(1, 2), W(0, 2) - W(2, 0), W(1, 0) - W(0, 1)) / 2;
       const Eigen::Matrix<double, 6, 1> twist = J[leg] * v;
       EXPECT_LT((twist - twist_fd).norm() / std::max(1.0, twist.norm()), 1e-6) << "trial " << trial;
     }
@@ -106,7 +108,8 @@ TEST(Kinematics, BodyTwistsMatchFootJacobian) {
     const Eigen::VectorXd q = randomConfiguration(model, rng);
     const Eigen::VectorXd v = randomVector(model.nv(), rng);
     forwardKinematics(model, data, q, v);
-    const std::vector<Eigen::Matrix<double, 6, Eigen::Dynamic>> J = computeFootJacobians(model, data);
+    const std::vector<Eigen::Matrix<double, 6, Eigen::Dynamic>> J =
+        computeFootJacobians(model, data);
     for (int leg = 0; leg < model.numLegs(); ++leg) {
       // The foot body's twist (own frame), moved to the foot point in world axes.
       const int b = model.footBody(leg);

@@ -161,7 +161,8 @@ class MujocoOracle {
   /// [m v_com; L about the CoM] (world) of the whole robot.
   Eigen::Matrix<double, 6, 1> centroidalMomentum() const {
     Eigen::Matrix<double, 6, 1> h;
-    h.head<3>() = totalMass() * Eigen::Map<const Eigen::Vector3d>(d_->subtree_linvel + 3 * base_body_);
+    const Eigen::Map<const Eigen::Vector3d> v_com(d_->subtree_linvel + 3 * base_body_);
+    h.head<3>() = totalMass() * v_com;
     h.tail<3>() = Eigen::Map<const Eigen::Vector3d>(d_->subtree_angmom + 3 * base_body_);
     return h;
   }
