@@ -89,5 +89,20 @@ TEST(EulerZyxDerivatives, RotatedVectorJacobiansMatchFiniteDifference) {
   }
 }
 
+TEST(EulerZyxDerivatives, MapsFromOneTrigEvaluationEqualTheSeparateFunctions) {
+  std::mt19937 rng(14);
+  EulerZyxMaps maps;
+  for (int i = 0; i < 100; ++i) {
+    const Eigen::Vector3d th = randomEuler(rng);
+    const Eigen::Vector3d w = randomVector(rng);
+    maps.compute(th);
+    EXPECT_LT((maps.R_WB() - rotationMatrixZyx(th)).norm(), 1e-15);
+    EXPECT_LT((maps.E_W() - angularVelocityMapWorldZyx(th)).norm(), 1e-15);
+    EXPECT_LT((maps.E_B_inv() - inverseAngularVelocityMapBaseZyx(th)).norm(), 1e-14);
+    EXPECT_LT((maps.ratesJacobian(w) - eulerZyxRatesFromBaseAngularVelocityJacobian(th, w)).norm(),
+              1e-14);
+  }
+}
+
 }  // namespace
 }  // namespace legged_nmpc

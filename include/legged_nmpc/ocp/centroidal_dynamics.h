@@ -159,6 +159,7 @@ class CentroidalDynamics {
       legChainComposites(params_.legs[leg], &nominal[leg]);
     }
     massProperties(nominal, &com_nominal_B_, &inertia_nominal_B_);
+    inertia_nominal_inv_B_ = inertia_nominal_B_.inverse();
     reset();
   }
 
@@ -287,21 +288,14 @@ class CentroidalDynamics {
     checkShape("dv_ds", dv_ds.rows(), dv_ds.cols(), 3, kStateDim);
     checkShape("dv_du", dv_du.rows(), dv_du.cols(), 3, kInputDim);
     update(s, u, kDerivatives);
-    const LegChainData& d = legs_[leg];
-    const Eigen::Vector3d v_leg = u_.segment<3>(input_index::jointVelocities(leg));
-    // v_WF = v_WB + R φ,  φ = ω_B × p_BF + J_BF v_leg (base frame).
-    const Eigen::Vector3d phi = omega_B_.cross(d.p_BF) + d.J_BF * v_leg;
-    v_WF = v_WB_ + R_WB_ * phi;
-    const Eigen::Matrix3d R_rx = R_WB_ * skew(d.p_BF);  // R [p_BF]×
-    dv_ds = dvWB_ds_;
-    dv_ds.noalias() -= R_rx * domegaB_ds_;  // R (∂ω_B × p_BF) = −R [p_BF]× ∂ω_B
-    dv_ds.block<3, 3>(0, state_index::kBaseOrientation) +=
-        rotatedVectorJacobianZyx(R_WB_ * phi, E_W_);
-    dv_ds.block<3, 3>(0, state_index::jointPositions(leg)).noalias() +=
-        R_WB_ * (skew(omega_B_) * d.J_BF + legChainFootVelocityDerivative(d, v_leg));
-    dv_du = dvWB_du_;
-    dv_du.noalias() -= R_rx * domegaB_du_;
-    dv_du.block<3, 3>(0, input_index::jointVelocities(leg)).noalias() += R_WB_ * d.J_BF;
+    if (kind_ == CentroidalModelKind::kFullCentroidal) {
+      footVelocityLinearizationImpl<true>(leg);
+    } else {
+      footVelocityLinearizationImpl<false>(leg);
+    }
+    v_WF = foot_v_WF_;
+    dv_ds = foot_dv_ds_;
+    dv_du = foot_dv_du_;
   }
 
   /// Forgets the cached evaluation point (the next call recomputes).
@@ -352,6 +346,14 @@ class CentroidalDynamics {
     }
   }
 
+  void computeDerivatives() {
+    if (kind_ == CentroidalModelKind::kFullCentroidal) {
+      computeDerivativesImpl<true>();
+    } else {
+      computeDerivativesImpl<false>();
+    }
+  }
+
   void computeValue() {
     const bool full = kind_ == CentroidalModelKind::kFullCentroidal;
     for (int leg = 0; leg < kNumLegs; ++leg) {
@@ -368,17 +370,19 @@ class CentroidalDynamics {
       }
       P_ = h_joints.tail<3>();
       L_j_ = h_joints.head<3>() - c_.cross(P_);  // about the CoM instead of O
+      I_G_inv_ = I_G_.inverse();  // 3×3 closed form; I_G is positive definite
     } else {
       c_ = com_nominal_B_;
       I_G_ = inertia_nominal_B_;
+      I_G_inv_ = inertia_nominal_inv_B_;
       P_.setZero();
       L_j_.setZero();
     }
-    I_G_inv_ = I_G_.inverse();  // 3×3 closed form; I_G is positive definite
     theta_ = s_.segment<3>(state_index::kBaseOrientation);
-    R_WB_ = rotationMatrixZyx(theta_);
-    E_W_ = angularVelocityMapWorldZyx(theta_);
-    E_B_inv_ = inverseAngularVelocityMapBaseZyx(theta_);
+    euler_.compute(theta_);  // one sin/cos evaluation for R_WB, E_W, E_B⁻¹ and ∂θ̇/∂θ
+    R_WB_ = euler_.R_WB();
+    E_W_ = euler_.E_W();
+    E_B_inv_ = euler_.E_B_inv();
     const Eigen::Vector3d s_v = s_.segment<3>(state_index::kComVelocity);
     const Eigen::Vector3d s_L = s_.segment<3>(state_index::kAngularMomentum);
     omega_B_.noalias() = I_G_inv_ * (mass_ * (R_WB_.transpose() * s_L) - L_j_);
@@ -402,12 +406,17 @@ class CentroidalDynamics {
         u_.segment<kNumJoints>(input_index::kJointVelocities);
   }
 
-  void computeDerivatives() {
-    const bool full = kind_ == CentroidalModelKind::kFullCentroidal;
-    const double inv_m = 1.0 / mass_;
-    const Eigen::Vector3d s_L = s_.segment<3>(state_index::kAngularMomentum);
+  /// The Jacobians of the rows that are not constant. ω_B (and with it v_WB, θ̇) depends on s
+  /// through s_L, θ and — full model only — q_j, and on u only through v_j (full model only):
+  /// the products are restricted to those columns (kOmegaCols from s_L on).
+  template <bool kFull>
+  void computeDerivativesImpl() {
     constexpr int kL = state_index::kAngularMomentum;
     constexpr int kTh = state_index::kBaseOrientation;
+    constexpr int kOmegaCols = kFull ? kStateDim - kL : kTh + 3 - kL;  // s_L .. q_j / s_L .. θ
+    constexpr int kV = input_index::kJointVelocities;
+    const double inv_m = 1.0 / mass_;
+    const Eigen::Vector3d s_L = s_.segment<3>(kL);
 
     // --- ṡ_L = Σ d_i × f_i / m, d_i = R (p_BF_i − c) ---
     dsL_ds_.setZero();
@@ -415,23 +424,24 @@ class CentroidalDynamics {
     Eigen::Matrix3d sum_fx_dx = Eigen::Matrix3d::Zero();
     for (int leg = 0; leg < kNumLegs; ++leg) {
       const Eigen::Matrix3d Fx = skew(u_.segment<3>(input_index::contactForce(leg)));
-      sum_fx_dx.noalias() += Fx * skew(d_W_[leg]);  // ∂(d × f)/∂θ = [f]× [d]× E_W
+      const Eigen::Matrix3d Dx = skew(d_W_[leg]);
+      sum_fx_dx.noalias() += Fx * Dx;  // ∂(d × f)/∂θ = [f]× [d]× E_W
       // ∂/∂q_leg through p_BF: −[f]× R J_BF
       dsL_ds_.block<3, 3>(0, state_index::jointPositions(leg)).noalias() =
           -inv_m * (Fx * (R_WB_ * legs_[leg].J_BF));
-      dsL_du_.block<3, 3>(0, input_index::contactForce(leg)) = inv_m * skew(d_W_[leg]);
+      dsL_du_.block<3, 3>(0, input_index::contactForce(leg)) = inv_m * Dx;
     }
     dsL_ds_.block<3, 3>(0, kTh).noalias() = inv_m * (sum_fx_dx * E_W_);
 
     // --- ω_B = I_G⁻¹ (m Rᵀ s_L − L_j) and w = ω_B × c + P/m ---
     domegaB_ds_.setZero();
-    domegaB_du_.setZero();
     dw_ds_.setZero();
-    dw_du_.setZero();
     const Eigen::Matrix3d IinvRt = I_G_inv_ * R_WB_.transpose();
     domegaB_ds_.block<3, 3>(0, kL) = mass_ * IinvRt;
     domegaB_ds_.block<3, 3>(0, kTh).noalias() = mass_ * (IinvRt * (skew(s_L) * E_W_));
-    if (full) {
+    if constexpr (kFull) {
+      domegaB_du_.setZero();
+      dw_du_.setZero();
       const Eigen::Matrix3d Cx = skew(c_);
       // ∂ṡ_L/∂q through c: −Σ (R ∂c) × f_i = [F]× R ∂c
       const Eigen::Matrix3d FxR = skew(force_sum_) * R_WB_;
@@ -440,23 +450,24 @@ class CentroidalDynamics {
         const int qcol = state_index::jointPositions(leg);
         const int vcol = input_index::jointVelocities(leg);
         const Eigen::Vector3d v_leg = u_.segment<3>(vcol);
-        const Eigen::Matrix3d dc = inv_m * d.momentum_matrix.bottomRows<3>();  // ∂c/∂q_leg
-        dsL_ds_.block<3, 3>(0, qcol).noalias() += inv_m * (FxR * dc);
+        const Eigen::Matrix3d A_lin = d.momentum_matrix.bottomRows<3>();
+        const Eigen::Matrix3d dc = inv_m * A_lin;  // ∂c/∂q_leg
+        dsL_ds_.block<3, 3>(0, qcol).noalias() += FxR * (inv_m * dc);
         const Eigen::Matrix<double, 6, 3> dh = legChainMomentumDerivative(d, v_leg);
-        Eigen::Matrix3d rhs;  // ∂(I_G ω_B + L_j)/∂q at fixed ω_B, columns per joint
+        Eigen::Matrix3d rhs;  // ∂(I_G ω_B + L_j)/∂q at fixed ω_B, one column per joint
+        const Eigen::Vector3d c_x_w = c_.cross(omega_B_);
         for (int k = 0; k < kJointsPerLeg; ++k) {
           const Eigen::Vector3d dck = dc.col(k);
+          // ∂I_G = ∂Θ + m ([∂c]× [c]× + [c]× [∂c]×), applied to ω_B
           const Eigen::Vector3d dIw = legChainInertiaDerivative(d, k) * omega_B_ +
-                                      mass_ * (dck.cross(c_.cross(omega_B_)) +
-                                               c_.cross(dck.cross(omega_B_)));
+                                      mass_ * (dck.cross(c_x_w) + c_.cross(dck.cross(omega_B_)));
           const Eigen::Vector3d dP = dh.block<3, 1>(3, k);
           const Eigen::Vector3d dLj = dh.block<3, 1>(0, k) - dck.cross(P_) - c_.cross(dP);
           rhs.col(k) = dIw + dLj;
-          dw_ds_.col(qcol + k) = omega_B_.cross(dck) + inv_m * dP;  // + ∂ω_B × c below
+          dw_ds_.col(qcol + k) = omega_B_.cross(dck) + inv_m * dP;  // the ∂ω_B × c part below
         }
         domegaB_ds_.block<3, 3>(0, qcol).noalias() = -I_G_inv_ * rhs;
         // ∂L_j/∂v_leg = A_ang − [c]× A_lin ; ∂P/∂v_leg = A_lin
-        const Eigen::Matrix3d A_lin = d.momentum_matrix.bottomRows<3>();
         const Eigen::Matrix3d dLj_dv = d.momentum_matrix.topRows<3>() - Cx * A_lin;
         domegaB_du_.block<3, 3>(0, vcol).noalias() = -I_G_inv_ * dLj_dv;
         dw_du_.block<3, 3>(0, vcol) = inv_m * A_lin;
@@ -464,20 +475,58 @@ class CentroidalDynamics {
     }
     // w = ω_B × c + P/m: add the ω_B part, −[c]× ∂ω_B.
     const Eigen::Matrix3d Cx = skew(c_);
-    dw_ds_.noalias() -= Cx * domegaB_ds_;
-    dw_du_.noalias() -= Cx * domegaB_du_;
+    dw_ds_.middleCols<kOmegaCols>(kL).noalias() -= Cx * domegaB_ds_.middleCols<kOmegaCols>(kL);
 
     // --- v_WB = s_v − R w ---
-    dvWB_ds_.noalias() = -R_WB_ * dw_ds_;
-    dvWB_ds_.block<3, 3>(0, state_index::kComVelocity) += Eigen::Matrix3d::Identity();
+    dvWB_ds_.setZero();
+    dvWB_ds_.middleCols<kOmegaCols>(kL).noalias() = -R_WB_ * dw_ds_.middleCols<kOmegaCols>(kL);
+    dvWB_ds_.block<3, 3>(0, state_index::kComVelocity).setIdentity();
     dvWB_ds_.block<3, 3>(0, kTh) -= rotatedVectorJacobianZyx(R_WB_ * w_, E_W_);
-    dvWB_du_.noalias() = -R_WB_ * dw_du_;
 
     // --- θ̇ = E_B⁻¹ ω_B ---
-    dthetadot_ds_.noalias() = E_B_inv_ * domegaB_ds_;
-    dthetadot_ds_.block<3, 3>(0, kTh) +=
-        eulerZyxRatesFromBaseAngularVelocityJacobian(theta_, omega_B_);
-    dthetadot_du_.noalias() = E_B_inv_ * domegaB_du_;
+    dthetadot_ds_.setZero();
+    dthetadot_ds_.middleCols<kOmegaCols>(kL).noalias() =
+        E_B_inv_ * domegaB_ds_.middleCols<kOmegaCols>(kL);
+    dthetadot_ds_.block<3, 3>(0, kTh) += euler_.ratesJacobian(omega_B_);
+
+    if constexpr (kFull) {
+      dw_du_.rightCols<kNumJoints>().noalias() -= Cx * domegaB_du_.rightCols<kNumJoints>();
+      dvWB_du_.rightCols<kNumJoints>().noalias() = -R_WB_ * dw_du_.rightCols<kNumJoints>();
+      dthetadot_du_.rightCols<kNumJoints>().noalias() =
+          E_B_inv_ * domegaB_du_.rightCols<kNumJoints>();
+    }
+    static_assert(kV + kNumJoints == kInputDim, "v_j must be the last block of u");
+  }
+
+  /// v_WF = v_WB + R φ, φ = ω_B × p_BF + J_BF v_leg (base frame), and its Jacobians into
+  /// foot_*_, restricted to the columns ω_B depends on (see computeDerivativesImpl).
+  template <bool kFull>
+  void footVelocityLinearizationImpl(int leg) {
+    constexpr int kL = state_index::kAngularMomentum;
+    constexpr int kOmegaCols =
+        kFull ? kStateDim - kL : state_index::kBaseOrientation + 3 - kL;
+    const LegChainData& d = legs_[leg];
+    const int qcol = state_index::jointPositions(leg);
+    const int vcol = input_index::jointVelocities(leg);
+    const Eigen::Vector3d v_leg = u_.segment<3>(vcol);
+    const Eigen::Vector3d phi = omega_B_.cross(d.p_BF) + d.J_BF * v_leg;
+    foot_v_WF_ = v_WB_ + R_WB_ * phi;
+    const Eigen::Matrix3d R_rx = R_WB_ * skew(d.p_BF);  // R (∂ω_B × p_BF) = −R [p_BF]× ∂ω_B
+    foot_dv_ds_ = dvWB_ds_;
+    foot_dv_ds_.middleCols<kOmegaCols>(kL).noalias() -=
+        R_rx * domegaB_ds_.middleCols<kOmegaCols>(kL);
+    foot_dv_ds_.block<3, 3>(0, state_index::kBaseOrientation) +=
+        rotatedVectorJacobianZyx(R_WB_ * phi, E_W_);
+    foot_dv_ds_.block<3, 3>(0, qcol).noalias() +=
+        R_WB_ * (skew(omega_B_) * d.J_BF + legChainFootVelocityDerivative(d, v_leg));
+    if constexpr (kFull) {
+      foot_dv_du_ = dvWB_du_;
+      foot_dv_du_.rightCols<kNumJoints>().noalias() -=
+          R_rx * domegaB_du_.rightCols<kNumJoints>();
+    } else {
+      foot_dv_du_.setZero();  // the SRBD base twist does not depend on u
+    }
+    foot_dv_du_.block<3, 3>(0, vcol).noalias() += R_WB_ * d.J_BF;
   }
 
   Eigen::Vector3d footVelocityValue(int leg) const {
@@ -494,6 +543,7 @@ class CentroidalDynamics {
   Eigen::Matrix3d base_inertia_origin_;    // base body's rotational inertia about O
   Eigen::Vector3d com_nominal_B_;          // c⁰
   Eigen::Matrix3d inertia_nominal_B_;      // I_G(q_j⁰)
+  Eigen::Matrix3d inertia_nominal_inv_B_;  // its inverse
 
   // --- cache of the last evaluation point ---
   Level cached_level_ = kNone;
@@ -505,12 +555,21 @@ class CentroidalDynamics {
   std::array<LegChainData, kNumLegs> scratch_;  // for the s-only accessors (keeps the cache)
   Eigen::Vector3d c_, P_, L_j_, omega_B_, w_, v_WB_, theta_, force_sum_;
   Eigen::Matrix3d I_G_, I_G_inv_, R_WB_, E_W_, E_B_inv_;
+  EulerZyxMaps euler_;
   std::array<Eigen::Vector3d, kNumLegs> d_W_;  // p_WF_i − p_WC
   StateVector f_ = StateVector::Zero();
 
-  // --- workspace: derivatives (3×24 blocks of the rows that are not constant) ---
-  Matrix3xState dsL_ds_, domegaB_ds_, dw_ds_, dvWB_ds_, dthetadot_ds_;
-  Matrix3xInput dsL_du_, domegaB_du_, dw_du_, dvWB_du_, dthetadot_du_;
+  // --- workspace: derivatives (3×24 blocks of the rows that are not constant). Columns that
+  // a model kind never writes stay at these zeros. ---
+  Matrix3xState dsL_ds_ = Matrix3xState::Zero(), domegaB_ds_ = Matrix3xState::Zero(),
+                dw_ds_ = Matrix3xState::Zero(), dvWB_ds_ = Matrix3xState::Zero(),
+                dthetadot_ds_ = Matrix3xState::Zero();
+  Matrix3xInput dsL_du_ = Matrix3xInput::Zero(), domegaB_du_ = Matrix3xInput::Zero(),
+                dw_du_ = Matrix3xInput::Zero(), dvWB_du_ = Matrix3xInput::Zero(),
+                dthetadot_du_ = Matrix3xInput::Zero();
+  Eigen::Vector3d foot_v_WF_ = Eigen::Vector3d::Zero();  // footVelocityLinearization results
+  Matrix3xState foot_dv_ds_ = Matrix3xState::Zero();
+  Matrix3xInput foot_dv_du_ = Matrix3xInput::Zero();
 };
 
 }  // namespace legged_nmpc

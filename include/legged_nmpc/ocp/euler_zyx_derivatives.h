@@ -87,4 +87,54 @@ inline Eigen::Matrix3d inverseRotatedVectorJacobianZyx(const Eigen::Matrix3d& R_
   return R_WB.transpose() * (skew(y_W) * E_W);
 }
 
+/// R_WB, E_W and E_B⁻¹ from a single evaluation of the six sines and cosines (the separate
+/// functions above each recompute them; trigonometry is a visible part of a ~1 µs dynamics
+/// evaluation), and ∂θ̇/∂θ from the same values.
+class EulerZyxMaps {
+ public:
+  /// Evaluates the maps at @p theta = (yaw, pitch, roll).
+  void compute(const Eigen::Vector3d& theta) {
+    const double cz = std::cos(theta(0)), sz = std::sin(theta(0));
+    cy_ = std::cos(theta(1));
+    sy_ = std::sin(theta(1));
+    cx_ = std::cos(theta(2));
+    sx_ = std::sin(theta(2));
+    R_WB_ << cz * cy_, cz * sy_ * sx_ - sz * cx_, cz * sy_ * cx_ + sz * sx_,  //
+        sz * cy_, sz * sy_ * sx_ + cz * cx_, sz * sy_ * cx_ - cz * sx_,         //
+        -sy_, cy_ * sx_, cy_ * cx_;
+    E_W_ << 0.0, -sz, cz * cy_,  //
+        0.0, cz, sz * cy_,       //
+        1.0, 0.0, -sy_;
+    const double inv_cy = 1.0 / cy_;
+    const double ty = sy_ * inv_cy;
+    E_B_inv_ << 0.0, sx_ * inv_cy, cx_ * inv_cy,  //
+        0.0, cx_, -sx_,                             //
+        1.0, ty * sx_, ty * cx_;
+  }
+  /// R_WB = Rz Ry Rx (3×3).
+  const Eigen::Matrix3d& R_WB() const { return R_WB_; }
+  /// E_W: ω_W = E_W θ̇ (3×3).
+  const Eigen::Matrix3d& E_W() const { return E_W_; }
+  /// E_B⁻¹: θ̇ = E_B⁻¹ ω_B (3×3).
+  const Eigen::Matrix3d& E_B_inv() const { return E_B_inv_; }
+  /// ∂θ̇/∂θ at fixed ω_B (3×3), as eulerZyxRatesFromBaseAngularVelocityJacobian.
+  Eigen::Matrix3d ratesJacobian(const Eigen::Vector3d& omega_B) const {
+    const double a = sx_ * omega_B(1) + cx_ * omega_B(2);
+    const double b = cx_ * omega_B(1) - sx_ * omega_B(2);
+    const double inv_cy = 1.0 / cy_;
+    const double inv_cy2 = inv_cy * inv_cy;
+    Eigen::Matrix3d D;
+    D << 0.0, a * sy_ * inv_cy2, b * inv_cy,  //
+        0.0, 0.0, -a,                          //
+        0.0, a * inv_cy2, sy_ * inv_cy * b;
+    return D;
+  }
+
+ private:
+  double cy_ = 1.0, sy_ = 0.0, cx_ = 1.0, sx_ = 0.0;
+  Eigen::Matrix3d R_WB_ = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d E_W_ = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d E_B_inv_ = Eigen::Matrix3d::Zero();
+};
+
 }  // namespace legged_nmpc

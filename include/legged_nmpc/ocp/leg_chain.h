@@ -21,6 +21,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross products
 #include <array>
+#include <cmath>
 
 #include "legged_nmpc/model/spatial.h"
 
@@ -62,21 +63,37 @@ struct LegChainData {
   Eigen::Matrix<double, 6, 3> momentum_matrix;
 };
 
+/// Rotation by @p angle about the unit axis @p axis: c 1 + s [a]× + (1 − c) a aᵀ, written out
+/// (about 3× cheaper than forming [a]×² as the generic Rodrigues does).
+inline Eigen::Matrix3d legJointRotation(const Eigen::Vector3d& axis, double angle) {
+  const double s = std::sin(angle), c = std::cos(angle), t = 1.0 - c;
+  const double x = axis(0), y = axis(1), z = axis(2);
+  const double tx = t * x, ty = t * y, tz = t * z;
+  Eigen::Matrix3d R;
+  R << tx * x + c, tx * y - s * z, tx * z + s * y,  //
+      tx * y + s * z, ty * y + c, ty * z - s * x,   //
+      tx * z - s * y, ty * z + s * x, tz * z + c;
+  return R;
+}
+
 /// Kinematics of the leg at joint angles @p q (3): link poses, joint axes/origins, foot point
 /// and its Jacobian, all in the base frame.
 inline void legChainKinematics(const LegChain& leg, const Eigen::Vector3d& q, LegChainData* d) {
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  // Joint 0 hangs from the base (identity pose), so its placement is used as is.
+  Eigen::Matrix3d R_joint = leg.R_PJ[0];
+  Eigen::Vector3d p = leg.p_PJ[0];
   for (int i = 0; i < 3; ++i) {
-    p += R * leg.p_PJ[i];
-    const Eigen::Matrix3d R_joint = R * leg.R_PJ[i];
-    d->a[i] = R_joint * leg.axis_J[i];
-    R = R_joint * axisRotation<double>(leg.axis_J[i], q(i));
-    d->R_BL[i] = R;
+    if (i > 0) {
+      const Eigen::Matrix3d& R = d->R_BL[i - 1];
+      p.noalias() += R * leg.p_PJ[i];
+      R_joint.noalias() = R * leg.R_PJ[i];
+    }
+    d->a[i].noalias() = R_joint * leg.axis_J[i];
+    d->R_BL[i].noalias() = R_joint * legJointRotation(leg.axis_J[i], q(i));
     d->o[i] = p;
     d->t[i] = p.cross(d->a[i]);
   }
-  d->p_BF = p + R * leg.p_LF;
+  d->p_BF.noalias() = p + d->R_BL[2] * leg.p_LF;
   for (int i = 0; i < 3; ++i) d->J_BF.col(i) = d->a[i].cross(d->p_BF - d->o[i]);
 }
 
