@@ -70,6 +70,19 @@ TEST_P(CentroidalDynamicsKinds, DynamicsJacobiansMatchCentralDifferences) {
     StateInputMatrix dfdu;
     dyn.linearize(s, u, f, dfds, dfdu);
     EXPECT_LT((f - probe.flowMap(s, u)).norm(), 1e-13 * (1 + f.norm()));
+    // The documented sparsity, exactly.
+    EXPECT_TRUE(dfds.topRows<3>().isZero(0.0));
+    EXPECT_TRUE(dfds.bottomRows<kNumJoints>().isZero(0.0));
+    EXPECT_TRUE(dfds.middleCols<3>(state_index::kBasePosition).isZero(0.0));
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      EXPECT_EQ(Eigen::Matrix3d(dfdu.block<3, 3>(0, input_index::contactForce(leg))),
+                Eigen::Matrix3d::Identity() / dyn.mass());
+    }
+    EXPECT_TRUE((dfdu.block<3, kNumJoints>(0, input_index::kJointVelocities).isZero(0.0)));
+    EXPECT_TRUE((dfdu.block<kNumJoints, kNumJoints>(state_index::kJointPositions, 0).isZero(0.0)));
+    EXPECT_EQ(Eigen::MatrixXd(dfdu.block<kNumJoints, kNumJoints>(state_index::kJointPositions,
+                                                                 input_index::kJointVelocities)),
+              Eigen::MatrixXd::Identity(kNumJoints, kNumJoints));
     const Eigen::MatrixXd dfds_fd = centralDifference(
         [&](const Eigen::VectorXd& x) -> Eigen::VectorXd { return probe.flowMap(x, u); }, s);
     const Eigen::MatrixXd dfdu_fd = centralDifference(

@@ -33,16 +33,22 @@
 ///    momentum the legs' own motion carries is neglected (ω_B = I_G⁰⁻¹ m R_WBᵀ s_L,
 ///    v_WB = s_v − R_WB (ω_B × c⁰)). The CoM is p_WC = p_WB + R_WB c⁰. The moment arms of the
 ///    contact forces still use the actual feet p_WF_i(q) from the leg kinematics. What it
-///    approximates: that the legs (about 40% of ANYmal's mass) do not move the CoM within the
-///    base, do not change the rotational inertia, and that swinging a leg does not rotate or
-///    push the base. At q_j = q_j⁰ with v_j = 0 both kinds give the same f (the frozen values
+///    approximates: that the legs (26 of ANYmal C's 52 kg, HAA links included) do not move the
+///    CoM within the base, do not change the rotational inertia, and that swinging a leg does
+///    not rotate or push the base. At q_j = q_j⁰ with v_j = 0 both kinds give the same f (the frozen values
 ///    are then the actual ones and A_j v_j = 0); their Jacobians differ.
 ///
-/// Lifecycle: construct (allocates nothing after the constructor's parameter copies) → evaluate
-/// with flowMap / linearize and the kinematics accessors, which allocate nothing. One instance
-/// per thread: the object owns its workspace. Results of the last (s, u) are cached, so asking
-/// for foot-velocity Jacobians right after linearize(s, u) at the same point costs almost
-/// nothing; a different (s, u) recomputes (the comparison is exact, element by element).
+/// Sparsity that callers may rely on (tested): rows 0–2 of ∂f/∂s are zero (ṡ_v depends on the
+/// forces only) and rows 12–23 are zero (q̇_j = v_j); ∂f/∂u rows 0–2 are I/m on the forces,
+/// rows 12–23 are [0 I]. No entry depends on p_WB (columns 6–8 of ∂f/∂s are zero).
+///
+/// Lifecycle: construct (the only allocation: copying the parameters) → evaluate with flowMap /
+/// linearize and the kinematics accessors, which allocate nothing. One instance per thread: the
+/// object owns its workspace. Results of the last (s, u) are cached, so asking for foot-velocity
+/// Jacobians right after linearize(s, u) at the same point costs ~0.2 µs per foot instead of a
+/// new linearization; a different (s, u) recomputes (the comparison is exact, element by
+/// element). Cost (bench/centroidal_bench.cpp, this 2-core machine, median): f 0.5 µs (SRBD) /
+/// 0.8 µs (full); f + both Jacobians 1.3 µs / 2.6 µs.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross products
