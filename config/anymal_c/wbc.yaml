@@ -14,7 +14,9 @@ policy_validity: 0.05          # s the policy may be used before t_0 / after t_N
 max_policy_age: 0.25           # s after t_0 at which the policy is stale
 transition_time: 0.01          # s, stance-weight ramp at contact changes (0 = switch at once)
 leg_dynamics_feedforward: true # add the joint rows of b(q, v) (RNEA) on every leg
-use_measured_contacts: true    # late touchdown: no force on a foot without measured contact
+use_measured_contacts: false   # false: a planned-stance foot pushes with the planned force even
+                               # before it touches (closed loop: the OCP's swing constraint is on
+                               # v_z only, a late foot would otherwise hover above the ground)
 # No usable policy: PD to the held posture (measured on entry → default in blend_time) + m·g/n.
 safe_mode:
   kp: [100.0, 100.0, 100.0]

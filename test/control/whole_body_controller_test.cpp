@@ -328,17 +328,63 @@ TEST(WholeBodyController, SafeModeBlendsFromTheHeldToTheDefaultPosture) {
   q(6 + 4) += 0.2;  // RF_HFE away from the default posture
   Policy invalid(5);
   JointTorques tau_enter, tau_half, tau_end;
-  RobotData data(model);
-  footJacobians(model, data, q);
-  const Eigen::Vector3d f(0.0, 0.0, model.totalMass() * kGravity / 4.0);
-  const Eigen::Vector3d ff = -legJacobian(data, 1).transpose() * f;
   EXPECT_EQ(wbc.compute(invalid, 3.0, q, v, &tau_enter), WbcStatus::kPolicyInvalid);
   EXPECT_EQ(wbc.compute(invalid, 3.5, q, v, &tau_half), WbcStatus::kPolicyInvalid);
   EXPECT_EQ(wbc.compute(invalid, 5.0, q, v, &tau_end), WbcStatus::kPolicyInvalid);
   const double kp = s.safe_mode.gains.kp(1);
-  EXPECT_NEAR(tau_enter(4), ff(1), 1e-9);              // held = measured: no PD torque
-  EXPECT_NEAR(tau_half(4), ff(1) - kp * 0.1, 1e-9);    // halfway to the default
-  EXPECT_NEAR(tau_end(4), ff(1) - kp * 0.2, 1e-9);     // at the default
+  // Same state each call, so the feed-forward is the same: the PD alone differs.
+  EXPECT_NEAR(tau_half(4) - tau_enter(4), -kp * 0.1, 1e-9);  // halfway to the default
+  EXPECT_NEAR(tau_end(4) - tau_enter(4), -kp * 0.2, 1e-9);   // at the default
+  EXPECT_LT((tau_end - tau_enter).norm(), kp * 0.2 + 1e-9);   // only RF_HFE moves
+
+  // On entry the held posture is the measured one: the torque is pure support feed-forward,
+  // −J_legᵀ f_z e_z per foot.
+  RobotData data(model);
+  footJacobians(model, data, q);
+  const Eigen::Vector4d f_z = wbc.info().support_forces;
+  for (int leg = 0; leg < 4; ++leg) {
+    const Eigen::Vector3d ff = -legJacobian(data, leg).transpose() * Eigen::Vector3d(0, 0, f_z(leg));
+    EXPECT_LT((tau_enter.segment<3>(3 * leg) - ff).norm(), 1e-9) << "leg " << leg;
+  }
+}
+
+TEST(WholeBodyController, SafeModeSupportHoldsTheWeightWithoutMomentAboutTheCom) {
+  const RobotModel& model = anymalRobotModel();
+  WholeBodyController wbc(model, anymalLegFrames(), testing::shippedWbcSettings());
+  Eigen::VectorXd q = standingConfiguration(), v = Eigen::VectorXd::Zero(18);
+  q(0) = 0.3;
+  q(6 + 1) += 0.3;  // LF_HFE: the CoM is not centred over the feet
+  const Policy invalid(3);
+  JointTorques tau;
+  RobotData data(model);
+  footJacobians(model, data, q);
+  const Eigen::Vector3d com = centerOfMass(model, data, q);
+  // The centre of a rectangle lies on both diagonals, so a three-foot triangle holds the CoM only
+  // when it is moved inside: here LF_HFE + 0.3 moves it into RF_LH_RH (checked below by the
+  // positive forces); in LF_RF_LH it is just outside, and the support must not pull.
+  {
+    wbc.compute(invalid, 0.0, q, v, ContactFlags::parse("LF_RF_LH"), &tau);
+    EXPECT_GE(wbc.info().support_forces.minCoeff(), 0.0);
+    EXPECT_EQ(wbc.info().support_forces(3), 0.0);
+  }
+  for (const char* mode : {"STANCE", "RF_LH_RH"}) {
+    const ContactFlags feet = ContactFlags::parse(mode);
+    wbc.compute(invalid, 0.0, q, v, feet, &tau);
+    const Eigen::Vector4d f = wbc.info().support_forces;
+    Eigen::Vector3d wrench = Eigen::Vector3d::Zero();  // [Σ f_z, moment x, moment y]
+    for (int leg = 0; leg < 4; ++leg) {
+      if (!feet.inContact(leg)) {
+        EXPECT_EQ(f(leg), 0.0) << mode;
+        continue;
+      }
+      EXPECT_GT(f(leg), 0.0) << mode;
+      const Eigen::Vector3d r = data.p_WF[leg] - com;
+      wrench += Eigen::Vector3d(f(leg), r.y() * f(leg), -r.x() * f(leg));
+    }
+    EXPECT_NEAR(wrench(0), model.totalMass() * kGravity, 1e-3) << mode;
+    EXPECT_NEAR(wrench(1), 0.0, 1e-3) << mode;
+    EXPECT_NEAR(wrench(2), 0.0, 1e-3) << mode;
+  }
 }
 
 TEST(WholeBodyController, LateTouchdownGetsNoForceAndTheForceFadesInOnContact) {
@@ -346,7 +392,10 @@ TEST(WholeBodyController, LateTouchdownGetsNoForceAndTheForceFadesInOnContact) {
   WbcSettings s = forceOnlySettings();
   s.transition_time = 0.01;
   s.swing.kp.setConstant(300.0);
+  s.use_measured_contacts = true;
   WholeBodyController wbc(model, anymalLegFrames(), s);
+  s.use_measured_contacts = false;  // the default: the planned force drives the foot down
+  WholeBodyController pushing(model, anymalLegFrames(), s);
   const Eigen::VectorXd q = standingConfiguration(), v = Eigen::VectorXd::Zero(18);
   const StateVector x = standingState(q.head<3>(), q.tail<12>());
   const InputVector u = standingInput(model.totalMass(), ContactFlags::stance());
@@ -362,6 +411,9 @@ TEST(WholeBodyController, LateTouchdownGetsNoForceAndTheForceFadesInOnContact) {
   EXPECT_LT(tau.head<3>().norm(), 1e-12);  // on the plan's joints: no PD torque, no force
   EXPECT_FALSE(wbc.info().effective_contacts.inContact(0));
   EXPECT_TRUE(wbc.info().planned_contacts.inContact(0));
+  JointTorques tau_pushing;
+  ASSERT_EQ(pushing.compute(policy, 0.100, q, v, measured, &tau_pushing), WbcStatus::kOk);
+  EXPECT_LT((tau_pushing.head<3>() - full).norm(), 1e-9 * full.norm());
   // Touchdown: the weight ramps over 10 ms.
   ASSERT_EQ(wbc.compute(policy, 0.105, q, v, ContactFlags::stance(), &tau), WbcStatus::kOk);
   EXPECT_NEAR(wbc.info().stance_weight[0], 0.5, 1e-9);

@@ -57,9 +57,14 @@ struct WbcSettings {
   /// Add the joint rows of the bias forces b(q, v) (gravity, Coriolis, centrifugal; RNEA at the
   /// measured state) as feed-forward on every leg.
   bool leg_dynamics_feedforward = true;
-  /// Use measured contacts (when compute() is given them): a planned-stance foot that has no
-  /// measured contact (late touchdown) gets the swing law instead of a force it cannot produce.
-  bool use_measured_contacts = true;
+  /// Use measured contacts in the tracking law (when compute() is given them): a planned-stance
+  /// foot without measured contact (late touchdown) gets the swing law on the planned joints
+  /// instead of a force it cannot produce. Off by default: in the closed loop the planned
+  /// stance joints are those of the planned base height, so a late foot under the swing PD
+  /// hovers above the ground when the base is higher than planned, while the planned force
+  /// drives it down onto the ground within a few ms. (The safe mode always uses measured
+  /// contacts when given: it only computes support forces.)
+  bool use_measured_contacts = false;
   WbcSafeModeSettings safe_mode;
   /// Symmetric torque limit (N·m, > 0) for every joint; nullopt = the URDF effort limits.
   std::optional<double> torque_limit;

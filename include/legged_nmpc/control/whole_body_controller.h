@@ -30,11 +30,14 @@
 ///     measured centroidal state s_meas = [h/m from A(q) v, p_WB, θ_WB, q_j] (the OCP's state,
 ///     state_input_layout.h; angle errors wrapped to (−π, π]). Both the forces and the planned
 ///     joint velocities then come from u.
-///  5. Contact mismatch (when compute() is given measured contacts and
-///     settings.use_measured_contacts): a planned-stance foot without measured contact (late
-///     touchdown) cannot produce a force, so it gets the swing law on the planned joints, which
-///     keeps moving it towards the planned foothold. A planned-swing foot that touches early
-///     keeps the swing law: its planned force is zero anyway (OCP swing constraint).
+///  5. Contact mismatch. Late touchdown (planned stance, no measured contact): by default the
+///     planned force is applied anyway; on a foot in the air −J_legᵀ f drives the foot down
+///     onto the ground, which it reaches in a few ms, and then is the planned force. With
+///     settings.use_measured_contacts (and measured contacts given) the foot gets the swing
+///     law on the planned joints instead, which avoids that stomp but hovers if the base is
+///     higher than planned (the closed loop found this; see wbc_settings.h). Early touchdown
+///     (planned swing, measured contact) keeps the swing law: the planned force is zero anyway
+///     (OCP swing constraint) and the plan's swing reaches the ground soon.
 ///  6. Transitions. Each leg has a stance weight w ∈ [0, 1] that ramps linearly over
 ///     settings.transition_time towards 1 (effective stance) or 0 (swing); the torque is
 ///     τ_i = b_i − w J_leg,iᵀ f_i + K_p(w) (q*_i − q_i) + K_d(w) (v*_i − v_i) with the gains
@@ -48,9 +51,12 @@
 /// When the policy is invalid (not filled, inconsistent sizes, non-finite numbers), stale
 /// (t outside [t_0 − validity, t_N + validity] or t − t_0 > max_policy_age), or the measured
 /// state is not finite, compute() returns a status other than kOk and holds a posture:
-///     τ = b_j − Σ_{feet in contact} J_leg,iᵀ (m g / n) e_z + K_p (q_ref − q_j) − K_d v_j,
+///     τ = b_j − Σ_{feet in contact} J_leg,iᵀ f_z,i e_z + K_p (q_ref − q_j) − K_d v_j,
 /// q_ref moving linearly from the joints measured on entry to the default posture (robot.yaml)
-/// in safe_mode.blend_time. Feet in contact: the measured ones if given, else all four. With a
+/// in safe_mode.blend_time. Feet in contact: the measured ones if given, else all four. f_z,i
+/// is the static support of the robot where it stands (Σ f_z = m g, no moment about the CoM,
+/// minimum norm): m g / 4 each for a centred CoM, but the right split on three feet or with a
+/// shifted CoM, where an equal split would tip the robot. With a
 /// non-finite base state but finite joints the same law runs with a level base at rest (the
 /// leg gravity then is only approximate); with non-finite joints the last finite torque is held.
 ///
@@ -58,6 +64,7 @@
 /// programming error, std::invalid_argument naming expected vs. got).
 
 #include <Eigen/Core>
+#include <Eigen/LU>  // 3x3 inverse
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -113,6 +120,8 @@ struct WbcInfo {
   ContactFlags planned_contacts;       ///< contact flags of the policy at t
   ContactFlags effective_contacts;     ///< planned and (if used) measured
   JointTorques tau_unsaturated = JointTorques::Zero();  ///< before saturation (N·m)
+  /// Safe mode: vertical support force per foot (4, N) of the last safe-mode call.
+  Eigen::Vector4d support_forces = Eigen::Vector4d::Zero();
   int saturated_joints = 0;            ///< joints saturated in the last call (0..12)
   long calls = 0;                      ///< compute() calls since construction / reset()
   long saturated_samples = 0;          ///< sum of saturated_joints over those calls
@@ -293,6 +302,23 @@ class WholeBodyController {
     return tau_raw_.allFinite();
   }
 
+  // Vertical forces f_support_ (4) on the feet in @p feet that hold m·g without moment about
+  // the CoM: the minimum-norm solution of Σ f_z = m g, Σ (p_i − c)_{x,y} f_z = 0, clipped at
+  // zero (a CoM outside the support cannot be held by pushing anyway). After footJacobians(q).
+  void staticSupportForces(const Eigen::VectorXd& q, ContactFlags feet) {
+    const Eigen::Vector3d& p_com = centerOfMass(model_, data_, q);
+    Eigen::Matrix<double, 3, kNumLegs> A = Eigen::Matrix<double, 3, kNumLegs>::Zero();
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      if (!feet.inContact(leg)) continue;
+      const Eigen::Vector3d r = data_.p_WF[leg] - p_com;
+      A.col(leg) << 1.0, r.y(), r.x();
+    }
+    // Regularized: with fewer than three feet the moment rows cannot all be met.
+    const Eigen::Matrix3d AAt = A * A.transpose() + 1e-6 * Eigen::Matrix3d::Identity();
+    const Eigen::Vector3d b(model_.totalMass() * kGravity, 0.0, 0.0);
+    f_support_ = (A.transpose() * (AAt.inverse() * b)).cwiseMax(0.0);  // 3x3: closed form
+  }
+
   // The safe-mode posture law (file comment) into tau_raw_; q, v must be finite.
   void holdPosture(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                    const ContactFlags* measured) {
@@ -309,10 +335,11 @@ class WholeBodyController {
                         : 1.0;
     }
     computeLegDynamics(q, v);
-    const bool use_measured = measured != nullptr && settings_.use_measured_contacts;
-    const ContactFlags feet = use_measured ? *measured : ContactFlags::stance();
-    const int n = feet.numStance();
-    const Eigen::Vector3d f_W(0.0, 0.0, n > 0 ? model_.totalMass() * kGravity / n : 0.0);
+    // Support only where a foot touches: pushing down an airborne foot while three others
+    // carry an equal quarter each tips the robot towards the airborne one.
+    const ContactFlags feet = measured != nullptr ? *measured : ContactFlags::stance();
+    staticSupportForces(q, feet);
+    info_.support_forces = f_support_;
     const JointPdGains& g = settings_.safe_mode.gains;
     for (int leg = 0; leg < kNumLegs; ++leg) {
       const int j0 = kJointsPerLeg * leg;
@@ -321,7 +348,9 @@ class WholeBodyController {
       Eigen::Vector3d tau_leg = b_j_.segment<3>(j0) +
                                 g.kp.cwiseProduct(q_ref - q.segment<3>(6 + j0)) -
                                 g.kd.cwiseProduct(v.segment<3>(6 + j0));
-      if (feet.inContact(leg)) tau_leg -= legJacobian(data_, leg).transpose() * f_W;
+      if (feet.inContact(leg)) {
+        tau_leg -= legJacobian(data_, leg).transpose() * Eigen::Vector3d(0.0, 0.0, f_support_(leg));
+      }
       tau_raw_.segment<3>(j0) = tau_leg;
       weight_[leg] = feet.inContact(leg) ? 1.0 : 0.0;
       info_.stance_weight[leg] = weight_[leg];
@@ -410,6 +439,7 @@ class WholeBodyController {
   StateVector s_meas_ = StateVector::Zero();
   StateVector ds_ = StateVector::Zero();
   Vector12 b_j_ = Vector12::Zero();
+  Eigen::Vector4d f_support_ = Eigen::Vector4d::Zero();
   JointTorques tau_raw_ = JointTorques::Zero();
   JointTorques last_tau_ = JointTorques::Zero();
   Eigen::VectorXd q_ws_, v_ws_;
