@@ -303,7 +303,8 @@ class ClosedLoop {
         for (const char* axis : {"x", "y", "z"}) std::fprintf(f, ",%s_%s_%s", prefix, leg, axis);
       }
     }
-    std::fputs(",solve_ms,sqp_status,mpc_status,wbc_status\n", f);
+    for (const char* leg : legs) std::fprintf(f, ",foot_z_%s", leg);
+    std::fputs(",plan_pz,plan_vcom_x,plan_vcom_y,solve_ms,sqp_status,mpc_status,wbc_status\n", f);
   }
 
   void writeCsvRow(std::FILE* f, const RunSample& s, const std::string& gait,
@@ -337,6 +338,12 @@ class ClosedLoop {
       const Eigen::Vector3d& fs = contacts.f_W[static_cast<std::size_t>(leg)];
       std::fprintf(f, ",%.2f,%.2f,%.2f", fs.x(), fs.y(), fs.z());
     }
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      std::fprintf(f, ",%.4f", sim_.footPositions()[static_cast<std::size_t>(leg)].z());
+    }
+    const StateVector& x_plan = info.sample.x;
+    std::fprintf(f, ",%.4f,%.4f,%.4f", x_plan(state_index::kBasePosition + 2),
+                 x_plan(state_index::kComVelocity), x_plan(state_index::kComVelocity + 1));
     const MpcUpdateInfo& mpc = mpc_.info();
     std::fprintf(f, ",%.3f,%s,%s,%s\n", mpc.solve_ms, to_string(mpc.sqp_status).c_str(),
                  to_string(mpc.status), to_string(wbc_status));

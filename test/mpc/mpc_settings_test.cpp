@@ -1,0 +1,80 @@
+/// Tests of the strict mpc.yaml reader (mpc_settings.h).
+
+#include "legged_nmpc/mpc/mpc_settings.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace legged_nmpc {
+namespace {
+
+const char* kValid = R"(
+rate_hz: 100
+sqp_iterations: 1
+initial_sqp_iterations: 10
+num_threads: 1
+dynamics: srbd
+feedback_gains: true
+latency_mode: fixed
+latency_ms: 10.0
+initial_gait: stance
+)";
+
+std::string errorOf(const std::string& text) {
+  try {
+    loadMpcSettings(ConfigNode::loadString(text, "mpc.yaml"));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string replaced(const std::string& key, const std::string& line) {
+  std::string text = kValid;
+  const std::size_t at = text.find(key + ":");
+  const std::size_t end = text.find('\n', at);
+  return text.replace(at, end - at, line);
+}
+
+TEST(MpcSettingsTest, TheShippedFileLoadsWithTheDocumentedDefaults) {
+  const MpcSettings s = loadMpcSettings(std::string(LEGGED_NMPC_SOURCE_DIR) +
+                                        "/config/anymal_c/mpc.yaml");
+  const MpcSettings d;
+  EXPECT_EQ(s.rate_hz, d.rate_hz);
+  EXPECT_EQ(s.sqp_iterations, 1);
+  EXPECT_EQ(s.num_threads, d.num_threads);
+  EXPECT_EQ(s.dynamics, CentroidalModelKind::kSingleRigidBody);
+  EXPECT_EQ(s.latency_mode, LatencyMode::kFixed);
+  EXPECT_EQ(s.latency_ms, d.latency_ms);
+  EXPECT_EQ(s.initial_gait, "stance");
+}
+
+TEST(MpcSettingsTest, ParsesEveryKey) {
+  const MpcSettings s = loadMpcSettings(ConfigNode::loadString(
+      replaced("dynamics", "dynamics: full") + "", "mpc.yaml"));
+  EXPECT_EQ(s.dynamics, CentroidalModelKind::kFullCentroidal);
+  const MpcSettings m = loadMpcSettings(
+      ConfigNode::loadString(replaced("latency_mode", "latency_mode: measured"), "mpc.yaml"));
+  EXPECT_EQ(m.latency_mode, LatencyMode::kMeasured);
+}
+
+TEST(MpcSettingsTest, EveryErrorNamesTheFileAndTheKey) {
+  EXPECT_NE(errorOf(std::string(kValid) + "rate: 5\n").find("rate"), std::string::npos);
+  const std::string missing = errorOf(replaced("num_threads", ""));
+  EXPECT_NE(missing.find("num_threads"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("mpc.yaml"), std::string::npos) << missing;
+  const std::string dyn = errorOf(replaced("dynamics", "dynamics: rigid"));
+  EXPECT_NE(dyn.find("'dynamics'"), std::string::npos) << dyn;
+  const std::string lat = errorOf(replaced("latency_mode", "latency_mode: soon"));
+  EXPECT_NE(lat.find("'latency_mode'"), std::string::npos) << lat;
+  const std::string type = errorOf(replaced("sqp_iterations", "sqp_iterations: 1.5"));
+  EXPECT_NE(type.find("sqp_iterations"), std::string::npos) << type;
+  const std::string range = errorOf(replaced("rate_hz", "rate_hz: 5000"));
+  EXPECT_NE(range.find("rate_hz"), std::string::npos) << range;
+  const std::string neg = errorOf(replaced("latency_ms", "latency_ms: -1"));
+  EXPECT_NE(neg.find("latency_ms"), std::string::npos) << neg;
+}
+
+}  // namespace
+}  // namespace legged_nmpc

@@ -1,0 +1,98 @@
+/// Acceptance tests of issue 5: the shipped scenarios in the lockstep closed loop (MuJoCo +
+/// MPC + WBC, fixed latency), judged on physics outcomes only (no timings). The bars are the
+/// issue's; they are not to be loosened.
+
+#include "legged_nmpc/runner/closed_loop.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace legged_nmpc {
+namespace {
+
+std::string source(const std::string& relative) {
+  return std::string(LEGGED_NMPC_SOURCE_DIR) + "/" + relative;
+}
+
+ClosedLoopConfig configOf(const std::string& scenario) {
+  return loadClosedLoopConfig(ClosedLoopFiles::fromRoot(LEGGED_NMPC_SOURCE_DIR),
+                              source("config/scenarios/" + scenario + ".yaml"));
+}
+
+RunMetrics run(const std::string& scenario) {
+  ClosedLoop loop(configOf(scenario));
+  const RunMetrics m = loop.run().metrics;
+  std::printf("%s\n%s", scenario.c_str(), metricsToJson(m).c_str());
+  return m;
+}
+
+TEST(ClosedLoopTest, Stand) {
+  const ClosedLoopConfig config = configOf("stand");
+  const double nominal = config.legs.nominal_base_height;
+  const RunMetrics m = run("stand");
+  EXPECT_FALSE(m.fell) << m.fall_reason;
+  EXPECT_NEAR(m.sim_time, 10.0, 1e-6);
+  EXPECT_NEAR(m.base_height.min, nominal, 0.02);
+  EXPECT_NEAR(m.base_height.max, nominal, 0.02);
+  EXPECT_LT(m.max_horizontal_drift, 0.05);
+}
+
+TEST(ClosedLoopTest, TrotInPlace) {
+  const RunMetrics m = run("trot_in_place");
+  EXPECT_FALSE(m.fell) << m.fall_reason << " at " << m.fall_time;
+  EXPECT_NEAR(m.sim_time, 20.0, 1e-6);
+  EXPECT_LT(m.max_horizontal_drift, 0.3);
+}
+
+TEST(ClosedLoopTest, TrotForward) {
+  const RunMetrics m = run("trot_forward");
+  EXPECT_FALSE(m.fell) << m.fall_reason << " at " << m.fall_time;
+  EXPECT_NEAR(m.mean_velocity.x(), 0.5, 0.05);
+  EXPECT_LT(std::abs(m.mean_velocity.y()), 0.1);
+}
+
+TEST(ClosedLoopTest, TrotFast) {
+  const RunMetrics m = run("trot_fast");
+  EXPECT_FALSE(m.fell) << m.fall_reason << " at " << m.fall_time;
+  EXPECT_GE(m.mean_velocity.x(), 0.85);
+}
+
+TEST(ClosedLoopTest, TrotLateral) {
+  const RunMetrics m = run("trot_lateral");
+  EXPECT_FALSE(m.fell) << m.fall_reason << " at " << m.fall_time;
+  EXPECT_NEAR(m.mean_velocity.y(), 0.3, 0.15 * 0.3);
+}
+
+TEST(ClosedLoopTest, TrotTurn) {
+  const RunMetrics m = run("trot_turn");
+  EXPECT_FALSE(m.fell) << m.fall_reason << " at " << m.fall_time;
+  EXPECT_NEAR(m.mean_velocity.z(), 0.5, 0.15 * 0.5);
+}
+
+TEST(ClosedLoopTest, GaitTour) {
+  const RunMetrics m = run("gait_tour");
+  EXPECT_FALSE(m.fell) << m.fall_reason << " at " << m.fall_time;
+  EXPECT_NEAR(m.sim_time, 38.0, 1e-6);
+}
+
+TEST(ClosedLoopTest, PushLateral) {
+  const RunMetrics m = run("push_lateral");
+  EXPECT_FALSE(m.fell) << m.fall_reason << " at " << m.fall_time;
+  EXPECT_NEAR(m.sim_time, 12.0, 1e-6);
+}
+
+TEST(ClosedLoopTest, FixedLatencyRunsAreBitIdentical) {
+  ClosedLoopConfig config = configOf("trot_forward");
+  config.scenario.duration = 2.5;
+  ClosedLoop a(config), b(config);
+  const ClosedLoopResult ra = a.run(), rb = b.run();
+  ASSERT_EQ(ra.samples.size(), rb.samples.size());
+  EXPECT_EQ(ra.samples.back().p_WB, rb.samples.back().p_WB);
+  EXPECT_EQ(ra.samples.back().theta_WB, rb.samples.back().theta_WB);
+}
+
+}  // namespace
+}  // namespace legged_nmpc

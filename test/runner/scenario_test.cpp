@@ -1,0 +1,134 @@
+/// Tests of the strict scenario reader (scenario.h): the shipped scenarios parse, and every
+/// malformed input is rejected with a message naming the key.
+
+#include "legged_nmpc/runner/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+namespace legged_nmpc {
+namespace {
+
+const std::vector<std::string> kGaits = {"stance", "trot", "pace"};
+
+Scenario parse(const std::string& text) {
+  return parseScenario(ConfigNode::loadString(text, "bad.yaml"), kGaits);
+}
+
+// The message of the ConfigError thrown for @p text ("" if none).
+std::string errorOf(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ScenarioTest, FullExampleOfTheIssueParses) {
+  const Scenario s = parse(R"(
+duration: 20.0
+seed: 3
+commands:
+  - {t: 0.0, gait: stance, vx: 0.0, vy: 0.0, wz: 0.0}
+  - {t: 2.0, gait: trot, vx: 0.5}
+  - {t: 5.0, wz: -0.2}
+pushes:
+  - {t: 10.0, duration: 0.2, force: [0.0, 100.0, 0.0]}
+model_mismatch: {base_mass_add: 2.5}
+floor_friction: 0.6
+sensor_noise: true
+mpc: {rate_hz: 50, sqp_iterations: 2, latency_ms: 20, dynamics: full}
+)");
+  EXPECT_EQ(s.duration, 20.0);
+  EXPECT_EQ(s.seed, 3);
+  ASSERT_EQ(s.commands.size(), 3u);
+  EXPECT_EQ(s.commands[1].gait, "trot");
+  EXPECT_EQ(s.commands[1].vx, 0.5);
+  EXPECT_EQ(s.commands[1].vy, 0.0);  // omitted → 0
+  EXPECT_EQ(s.commands[2].gait, "");  // omitted → keep the gait
+  EXPECT_EQ(s.commands[2].wz, -0.2);
+  ASSERT_EQ(s.pushes.size(), 1u);
+  EXPECT_EQ(s.pushes[0].force.y(), 100.0);
+  EXPECT_EQ(s.base_mass_add, 2.5);
+  EXPECT_EQ(*s.floor_friction, 0.6);
+  EXPECT_TRUE(s.sensor_noise);
+  EXPECT_EQ(*s.mpc.rate_hz, 50.0);
+  EXPECT_EQ(*s.mpc.sqp_iterations, 2);
+  EXPECT_EQ(*s.mpc.latency_ms, 20.0);
+  EXPECT_EQ(*s.mpc.dynamics, "full");
+  EXPECT_EQ(s.commandAt(1.0), &s.commands[0]);
+  EXPECT_EQ(s.commandAt(7.0), &s.commands[2]);
+}
+
+TEST(ScenarioTest, OnlyDurationIsRequired) {
+  const Scenario s = parse("duration: 1.5\n");
+  EXPECT_EQ(s.duration, 1.5);
+  EXPECT_TRUE(s.commands.empty());
+  EXPECT_FALSE(s.floor_friction.has_value());
+  EXPECT_FALSE(s.mpc.rate_hz.has_value());
+  EXPECT_EQ(s.commandAt(1.0), nullptr);
+}
+
+TEST(ScenarioTest, EveryErrorNamesTheKey) {
+  struct Case {
+    const char* text;
+    const char* key;
+  };
+  const Case cases[] = {
+      {"seed: 1\n", "duration"},
+      {"duration: -1\n", "duration"},
+      {"duration: ten\n", "duration"},
+      {"duration: 5\nspeed: 1\n", "speed"},
+      {"duration: 5\nseed: 1.5\n", "seed"},
+      {"duration: 5\ncommands: {t: 0}\n", "commands"},
+      {"duration: 5\ncommands:\n  - {t: 0, gait: gallop}\n", "commands[0].gait"},
+      {"duration: 5\ncommands:\n  - {t: 0, vz: 1}\n", "vz"},
+      {"duration: 5\ncommands:\n  - {t: 2}\n  - {t: 1}\n", "commands[1].t"},
+      {"duration: 5\ncommands:\n  - {t: 6}\n", "commands[0].t"},
+      {"duration: 5\ncommands:\n  - {gait: trot}\n", "commands[0].t"},
+      {"duration: 5\ncommands:\n  - {t: 0, vx: fast}\n", "commands[0].vx"},
+      {"duration: 5\npushes:\n  - {t: 1, duration: 0, force: [0, 1, 0]}\n",
+       "pushes[0].duration"},
+      {"duration: 5\npushes:\n  - {t: 1, duration: 0.1, force: [0, 1]}\n", "pushes[0].force"},
+      {"duration: 5\npushes:\n  - {t: 1, duration: 0.1}\n", "pushes[0].force"},
+      {"duration: 5\nmodel_mismatch: {base_mass: 1}\n", "base_mass"},
+      {"duration: 5\nfloor_friction: 0\n", "floor_friction"},
+      {"duration: 5\nsensor_noise: maybe\n", "sensor_noise"},
+      {"duration: 5\nmpc: {rate_hz: 0}\n", "mpc.rate_hz"},
+      {"duration: 5\nmpc: {sqp_iterations: 0}\n", "mpc.sqp_iterations"},
+      {"duration: 5\nmpc: {latency_ms: -5}\n", "mpc.latency_ms"},
+      {"duration: 5\nmpc: {dynamics: rigid}\n", "mpc.dynamics"},
+      {"duration: 5\nmpc: {threads: 2}\n", "threads"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = errorOf(c.text);
+    EXPECT_NE(message.find(c.key), std::string::npos)
+        << "input:\n" << c.text << "message: " << message;
+    EXPECT_NE(message.find("bad.yaml"), std::string::npos) << message;
+  }
+}
+
+TEST(ScenarioTest, MissingFileIsNamed) {
+  try {
+    loadScenario("/nonexistent/scenario.yaml", kGaits);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/scenario.yaml"), std::string::npos);
+  }
+}
+
+TEST(ScenarioTest, EveryShippedScenarioParses) {
+  const std::string dir = std::string(LEGGED_NMPC_SOURCE_DIR) + "/config/scenarios/";
+  for (const char* name : {"stand", "trot_in_place", "trot_forward", "trot_fast", "trot_lateral",
+                           "trot_turn", "gait_tour", "push_lateral"}) {
+    const Scenario s = loadScenario(dir + name + ".yaml", {});
+    EXPECT_EQ(s.name, name);
+    EXPECT_GT(s.duration, 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace legged_nmpc
