@@ -17,6 +17,7 @@ LEGGED_NMPC_PACKAGES=(
   libgeometry-msgs-dev libsensor-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
   libstd-msgs-dev libdiagnostic-msgs-dev
   colcon python3-colcon-ros python3-colcon-cmake
+  python3-matplotlib
 )
 
 _as_root() {

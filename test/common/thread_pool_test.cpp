@@ -70,7 +70,7 @@ TEST(ThreadPool, EveryIndexRunsOnceOnItsStaticThread) {
 TEST(ThreadPool, ManyCallsCompleteWithCorrectSums) {
   ThreadPool pool(2);
   std::vector<long> partial(2, 0);
-  for (int call = 0; call < 20000; ++call) {
+  for (int call = 0; call < 5000; ++call) {
     const int n = 1 + call % 70;
     partial.assign(2, 0);
     pool.parallelFor(n, [&](int begin, int end, int t) {

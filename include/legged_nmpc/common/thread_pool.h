@@ -17,15 +17,18 @@
 /// the solve loop must not do. The callable is passed by a type-erased pointer + trampoline,
 /// valid for the duration of the (blocking) call.
 ///
-/// Waiting: workers and the caller spin briefly (kSpinIterations polls, a few microseconds) for
-/// the next task / for completion before blocking on a condition variable, because the SQP calls
-/// parallelFor several times per millisecond and a futex wake-up costs tens of microseconds.
+/// Waiting: workers and the caller spin for up to kSpinDuration for the next task / for
+/// completion before blocking on a condition variable, because the SQP calls parallelFor
+/// several times per millisecond and a futex wake-up costs tens of microseconds. The spin is
+/// bounded in time (not in polls: a pause instruction takes 10-140 cycles depending on the CPU)
+/// so that an idle worker does not steal a core from the simulation or the controller.
 ///
 /// Contract: one caller at a time (parallelFor is not re-entrant and must not be called from two
 /// threads concurrently); the callable must not throw.
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <memory>
@@ -45,8 +48,8 @@ namespace legged_nmpc {
 /// Fixed-size pool of persistent worker threads with a static-partitioning parallelFor.
 class ThreadPool {
  public:
-  /// Polls of the spin phase before a thread blocks (each poll is one pause instruction).
-  static constexpr int kSpinIterations = 4000;
+  /// Longest busy wait before a thread blocks on a condition variable.
+  static constexpr std::chrono::microseconds kSpinDuration{30};
 
   /// Creates @p num_threads - 1 worker threads (the calling thread is thread 0).
   /// Throws std::invalid_argument if num_threads < 1.
@@ -105,10 +108,7 @@ class ThreadPool {
 
     runChunk(0);
 
-    for (int i = 0; i < kSpinIterations; ++i) {
-      if (remaining_.load(std::memory_order_acquire) == 0) return;
-      pause();
-    }
+    if (spinUntil([this] { return remaining_.load(std::memory_order_acquire) == 0; })) return;
     std::unique_lock<std::mutex> lock(done_mutex_);
     done_cv_.wait(lock, [this] { return remaining_.load(std::memory_order_acquire) == 0; });
   }
@@ -122,6 +122,19 @@ class ThreadPool {
 #endif
   }
 
+  // Polls @p done (with a pause between polls) for up to kSpinDuration; returns its last value.
+  template <typename Done>
+  static bool spinUntil(Done done) {
+    const auto deadline = std::chrono::steady_clock::now() + kSpinDuration;
+    for (;;) {
+      for (int i = 0; i < 16; ++i) {
+        if (done()) return true;
+        pause();
+      }
+      if (std::chrono::steady_clock::now() >= deadline) return done();
+    }
+  }
+
   void runChunk(int thread_index) {
     int begin = 0, end = 0;
     chunk(task_size_, num_threads_, thread_index, &begin, &end);
@@ -131,14 +144,8 @@ class ThreadPool {
   void workerLoop(int thread_index) {
     std::uint64_t seen = 0;
     for (;;) {
-      bool started = false;
-      for (int i = 0; i < kSpinIterations; ++i) {
-        if (generation_.load(std::memory_order_acquire) != seen) {
-          started = true;
-          break;
-        }
-        pause();
-      }
+      const bool started =
+          spinUntil([&] { return generation_.load(std::memory_order_acquire) != seen; });
       if (!started) {
         std::unique_lock<std::mutex> lock(start_mutex_);
         start_cv_.wait(lock, [&] { return generation_.load(std::memory_order_acquire) != seen; });
