@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Runs one closed-loop scenario headless: scripts/scenario.sh FILE.yaml DIR
+# Builds the package first if legged_nmpc_run is not installed yet or the sources are newer
+# (colcon, as scripts/demo.sh does), then writes DIR/metrics.json and DIR/log.csv and prints a
+# summary. Exit status: 0 no fall, 1 the robot fell, 2 bad arguments or configuration.
+set -euo pipefail
+if [ $# -ne 2 ]; then
+  echo "usage: scripts/scenario.sh FILE.yaml DIR" >&2
+  exit 2
+fi
+scenario="$(realpath "$1")"
+out="$(realpath -m "$2")"
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+binary="$REPO_ROOT/install/bin/legged_nmpc_run"
+if [ ! -x "$binary" ] || [ -n "$(find "$REPO_ROOT/include" "$REPO_ROOT/src" "$REPO_ROOT/config" \
+    "$REPO_ROOT/urdf" -newer "$binary" -print -quit)" ]; then
+  ensure_packages "${LEGGED_NMPC_PACKAGES[@]}"
+  colcon_build
+fi
+source_install
+legged_nmpc_run --scenario "$scenario" --out "$out"
