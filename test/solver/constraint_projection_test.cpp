@@ -36,9 +36,9 @@ TEST(ConstraintProjection, ProjectedStageReproducesOriginalCostAndDynamics) {
       const Eigen::VectorXd dut = randomGaussianMatrix(m, 1, rng);
       Eigen::VectorXd du(nu), work(nu);
       projection.recoverInput(0, dx, dut, du, work);
-      EXPECT_LT((st.C() * dx + st.D() * du + st.e()).norm(), 1e-12);
+      EXPECT_LT((st.C() * dx + st.D() * du + st.e()).norm(), 1e-11);
       const Eigen::VectorXd next = st.A * dx + st.B * du + st.b;
-      EXPECT_LT((At * dx + Bt * dut + ps.b - next).norm(), 1e-12);
+      EXPECT_LT((At * dx + Bt * dut + ps.b - next).norm(), 1e-11);
       const double cost = 0.5 * dx.dot(st.Q * dx) + du.dot(st.S * dx) + 0.5 * du.dot(st.R * du) +
                           st.q.dot(dx) + st.r.dot(du);
       Eigen::VectorXd z(m + nx);

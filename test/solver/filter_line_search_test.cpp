@@ -112,7 +112,8 @@ TEST(FilterLineSearch, BacktracksByAlphaDecayUntilAccepted) {
     m->violation = alpha > 0.2 ? 2.0 : 0.5;
     return true;
   };
-  const FilterLineSearchResult r = filterLineSearch(kSettings, {0.0, 1.0}, -1.0, 1.0, 0.0, evaluate);
+  const FilterLineSearchResult r =
+      filterLineSearch(kSettings, {0.0, 1.0}, -1.0, 1.0, 0.0, evaluate);
   EXPECT_TRUE(r.accepted);
   EXPECT_EQ(r.alpha, 0.125);
   EXPECT_EQ(r.type, FilterStepType::kConstraint);
@@ -161,7 +162,8 @@ TEST(FilterLineSearch, FailedEvaluationRejectsThatStepLength) {
     *m = {-1.0, 0.0};
     return true;
   };
-  const FilterLineSearchResult r = filterLineSearch(kSettings, {0.0, 1e-3}, -1.0, 1.0, 0.0, evaluate);
+  const FilterLineSearchResult r =
+      filterLineSearch(kSettings, {0.0, 1e-3}, -1.0, 1.0, 0.0, evaluate);
   EXPECT_TRUE(r.accepted);
   EXPECT_EQ(r.alpha, 0.25);
   EXPECT_EQ(r.trials, 3);

@@ -303,8 +303,9 @@ TEST(RiccatiSolver, StronglyIndefiniteHessianBeyondTheCapIsNotPositiveDefinite) 
   problem.stage(1).R = -1e12 * Eigen::MatrixXd::Identity(2, 2);
   problem.stage(1).S.setZero();
   RiccatiSettings settings;
-  settings.regularization_max = 1e3;  // relative to max(1, |diag|) = 1e12: rho <= 1e15 > 1e12
-  settings.regularization_max = 1e-1;  // rho <= 1e11 < 1e12: must fail
+  // rho is relative to max(1, |diag W_uu|) ~ 1e12: a cap of 0.1 allows rho <= ~1e11, too small
+  // to make W_uu ~ -1e12 I positive definite, so the solver must give up.
+  settings.regularization_max = 1e-1;
   RiccatiSolver solver(problem.dimensions(), settings);
   LqSolution s(problem.dimensions());
   EXPECT_EQ(solver.solve(problem, &s), QpStatus::kNotPositiveDefinite);
@@ -369,6 +370,18 @@ TEST(RiccatiSolver, RegularizationPathDoesNotAllocate) {
   }
   EXPECT_EQ(status, QpStatus::kRegularized);
   EXPECT_EQ(allocations, 0);
+}
+
+TEST(RiccatiSolver, GainsCanBeSkippedWithoutChangingTheStep) {
+  LqProblem problem = makeTrotShapedLqProblem(13);
+  RiccatiSolver solver(problem.dimensions());
+  LqSolution a(problem.dimensions()), b(problem.dimensions());
+  ASSERT_EQ(solver.solve(problem, &a), QpStatus::kSuccess);
+  solver.setComputeFeedbackGains(false);
+  ASSERT_EQ(solver.solve(problem, &b), QpStatus::kSuccess);
+  EXPECT_EQ(maxRelativeError(a.du, b.du), 0.0);
+  EXPECT_EQ(maxRelativeError(a.nu, b.nu), 0.0);
+  EXPECT_EQ(b.K[5].norm(), 0.0);  // untouched since construction
 }
 
 // The phases called one by one give the same result as solve().

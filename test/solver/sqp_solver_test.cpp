@@ -115,10 +115,8 @@ TEST(SqpSolverLq, FirstFullStepSolvesTheLqProblem) {
                   .maxCoeff(),
               1e-8)
         << "stage " << k;
-    EXPECT_LT((r.K[static_cast<std::size_t>(k)] - fx.riccati_solution.K[static_cast<std::size_t>(k)])
-                  .cwiseAbs()
-                  .maxCoeff(),
-              1e-9)
+    const auto i = static_cast<std::size_t>(k);
+    EXPECT_LT((r.K[i] - fx.riccati_solution.K[i]).cwiseAbs().maxCoeff(), 1e-9)
         << "stage " << k;
   }
   EXPECT_EQ(r.time.front(), 0.3);

@@ -46,6 +46,9 @@ struct ProjectedStage {
     qr.setZero(nu, nc_cap);
     h_coeffs.setZero(nc_cap);
     Qu.setIdentity(nu, nu);
+    V.setZero(nu, nc_cap);
+    T.setZero(nc_cap, nc_cap);
+    TVt.setZero(nc_cap, nu);
     Khat.setZero(nc_cap, nx);
     khat.setZero(nc_cap);
     BA.setZero(nx_next, nu + nx);
@@ -83,6 +86,9 @@ struct ProjectedStage {
   Eigen::MatrixXd RQ_S;       ///< nu x (nu + nx): [R Qu, S].
   Eigen::MatrixXd Rhat_Shat;  ///< nu x (nu + nx): Qu^T [R Qu, S] = [Rhat, Shat].
   Eigen::MatrixXd M;          ///< nc_cap x nx.
+  Eigen::MatrixXd V;          ///< nu x nc_cap: unit lower trapezoidal Householder vectors.
+  Eigen::MatrixXd T;          ///< nc_cap x nc_cap: WY triangular factor, Qu = I - V T V^T.
+  Eigen::MatrixXd TVt;        ///< nc_cap x nu: T V^T.
   Eigen::VectorXd work;       ///< max(nu, nx) + 1.
 };
 
@@ -144,13 +150,30 @@ class ConstraintProjection {
     const double r_min = qr.diagonal().cwiseAbs().minCoeff();
     if (!(r_min > rank_tolerance_ * r_max)) return QpStatus::kRankDeficientConstraints;
 
-    // Qu = H_0 ... H_{nc-1}, accumulated backwards so that each reflection touches only the
-    // trailing block it acts on.
-    ps.Qu.setIdentity();
-    for (int j = nc - 1; j >= 0; --j) {
-      ps.Qu.bottomRightCorner(nu - j, nu - j)
-          .applyHouseholderOnTheLeft(qr.col(j).tail(nu - j - 1), ps.h_coeffs(j), ps.work.data());
+    // Qu = H_0 ... H_{nc-1} = I - V T V^T (compact WY form: V unit lower trapezoidal holds the
+    // Householder vectors, T upper triangular). Two small GEMMs instead of nc rank-1 updates.
+    auto V = ps.V.leftCols(nc);
+    V.triangularView<Eigen::StrictlyUpper>().setZero();
+    V.triangularView<Eigen::StrictlyLower>() = qr.triangularView<Eigen::StrictlyLower>();
+    V.diagonal().setOnes();
+    auto T = ps.T.topLeftCorner(nc, nc);
+    T.setZero();
+    for (int j = 0; j < nc; ++j) {
+      const double tau = ps.h_coeffs(j);
+      T(j, j) = tau;
+      if (j > 0 && tau != 0.0) {
+        // T(0:j, j) = -tau T(0:j, 0:j) V(:, 0:j)^T v_j   (v_j is zero above row j)
+        auto w = ps.work.head(j);
+        w.noalias() = V.bottomLeftCorner(nu - j, j).transpose() * V.col(j).tail(nu - j);
+        auto t = T.col(j).head(j);
+        t.noalias() = T.topLeftCorner(j, j).triangularView<Eigen::Upper>() * w;
+        t *= -tau;
+      }
     }
+    auto TVt = ps.TVt.topRows(nc);
+    TVt.noalias() = T.triangularView<Eigen::Upper>() * V.transpose();
+    ps.Qu.setIdentity();
+    ps.Qu.noalias() -= V * TVt;
     const auto Q1 = ps.Qu.leftCols(nc);
     const auto Q2 = ps.Qu.rightCols(m);
 
@@ -250,10 +273,13 @@ class ConstraintProjection {
   }
 
  private:
+  // NaN and Inf propagate through a sum, so one (vectorized) sum per matrix detects them at a
+  // quarter of the cost of an element-wise allFinite(). Finite data whose sum overflows (entries
+  // ~1e300) is reported as well, which is the right answer for a QP too.
   static bool allFinite(const LqStage& s) {
-    return s.A.allFinite() && s.B.allFinite() && s.b.allFinite() && s.Q.allFinite() &&
-           s.S.allFinite() && s.R.allFinite() && s.q.allFinite() && s.r.allFinite() &&
-           s.C().allFinite() && s.D().allFinite() && s.e().allFinite();
+    const double sum = s.A.sum() + s.B.sum() + s.b.sum() + s.Q.sum() + s.S.sum() + s.R.sum() +
+                       s.q.sum() + s.r.sum() + s.C().sum() + s.D().sum() + s.e().sum();
+    return std::isfinite(sum);
   }
 
   LqDimensions dims_;

@@ -48,6 +48,10 @@ struct RiccatiSettings {
   double regularization_growth = 100.0;
   /// Largest relative rho tried before giving up with kNotPositiveDefinite.
   double regularization_max = 1e6;
+  /// Compute K and k_ff in the original input space (one nu x nu x nx product per stage). An
+  /// SQP may skip them in intermediate iterations and ask for them in the last one (the MPC
+  /// policy needs them). When false, solution K and k_ff are left untouched.
+  bool compute_feedback_gains = true;
 };
 
 /// Diagnostics of the last solve.
@@ -168,18 +172,22 @@ class RiccatiSolver {
       u_rot.tail(m).noalias() += ws.KK.bottomRows(m) * sol.dx[k];
       if (nc == 0) {
         sol.du[k] = u_rot;
-        sol.K[k] = ws.KK;
-        sol.k_ff[k] = ws.kk;
+        if (settings_.compute_feedback_gains) {
+          sol.K[k] = ws.KK;
+          sol.k_ff[k] = ws.kk;
+        }
         sol.nu[k].setZero();
         continue;
       }
-      ws.KK.topRows(nc) = ps.Khat.topRows(nc);
-      ws.kk.head(nc) = ps.khat.head(nc);
       u_rot.head(nc) = ps.khat.head(nc);
       u_rot.head(nc).noalias() += ps.Khat.topRows(nc) * sol.dx[k];
       sol.du[k].noalias() = ps.Qu * u_rot;
-      sol.K[k].noalias() = ps.Qu * ws.KK;
-      sol.k_ff[k].noalias() = ps.Qu * ws.kk;
+      if (settings_.compute_feedback_gains) {
+        ws.KK.topRows(nc) = ps.Khat.topRows(nc);
+        ws.kk.head(nc) = ps.khat.head(nc);
+        sol.K[k].noalias() = ps.Qu * ws.KK;
+        sol.k_ff[k].noalias() = ps.Qu * ws.kk;
+      }
 
       // nu = -R^-1 Q1^T (R du + S dx + r + B^T lambda_{k+1}).
       auto g = ws.vec.head(nu);
@@ -209,6 +217,8 @@ class RiccatiSolver {
   const LqDimensions& dimensions() const { return dims_; }
   /// Settings in use.
   const RiccatiSettings& settings() const { return settings_; }
+  /// Switches the computation of K, k_ff on or off (see RiccatiSettings). No allocation.
+  void setComputeFeedbackGains(bool on) { settings_.compute_feedback_gains = on; }
 
  private:
   struct Workspace {

@@ -88,7 +88,8 @@ struct SqpResult {
   /// use_feedback_policy is false, or if that QP failed or none was solved.
   std::vector<Eigen::MatrixXd> K;
   /// N+1 costates λ_k (nx) of the last QP (convention of lq_solution.h: the multiplier of
-  /// x_{k+1} = F_k(x_k, u_k) is λ_{k+1}, of x_0 = x̂ it is λ_0). Zero if the last QP failed or none was solved.
+  /// x_{k+1} = F_k(x_k, u_k) is λ_{k+1}, of x_0 = x̂ it is λ_0). Zero if the last QP failed or
+  /// none was solved.
   std::vector<Eigen::VectorXd> lambda;
   /// N equality multipliers ν_k of the last QP, each of size nc_max; the first nc[k] are active.
   std::vector<Eigen::VectorXd> nu;

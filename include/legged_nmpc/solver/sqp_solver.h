@@ -11,7 +11,7 @@
 ///      (RiccatiSolver's three phases, timed separately).
 ///   3. Filter line search, Algorithm 1 (filter_line_search.h), on the merit
 ///        φ(x, u) = Σ_{k<N} l_k(x_k, u_k) + l_N(x_N),
-///        θ(x, u) = sqrt( ‖x̂ − x_0‖² + Σ_{k<N} Δt_k (‖F_k(x_k, u_k) − x_{k+1}‖² + ‖h_k(x_k, u_k)‖²) ),
+///        θ(x, u) = sqrt(‖x̂ − x_0‖² + Σ_{k<N} Δt_k (‖F_k(x_k, u_k) − x_{k+1}‖² + ‖h_k(x_k, u_k)‖²)),
 ///      i.e. eq. (27) with each node's defects weighted by its own interval Δt_k (ERRATA 6; the
 ///      nodes may be unevenly spaced) and the initial-state defect unweighted, as in the
 ///      reference toolbox. The descent metric is ∇φᵀδ = Σ_k (q_kᵀδx_k + r_kᵀδu_k) + q_Nᵀδx_N
@@ -36,6 +36,7 @@
 /// slot and all sums run serially in node order.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -138,8 +139,8 @@ class SqpSolver {
       return result_;
     }
     x_hat_ = x0;
-    for (int k = 0; k <= n_; ++k) x_[static_cast<std::size_t>(k)] = x_guess[static_cast<std::size_t>(k)];
-    for (int k = 0; k < n_; ++k) u_[static_cast<std::size_t>(k)] = u_guess[static_cast<std::size_t>(k)];
+    std::copy(x_guess.begin(), x_guess.end(), x_.begin());  // equal sizes: no allocation
+    std::copy(u_guess.begin(), u_guess.end(), u_.begin());
 
     Merit merit{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
     SqpStatus status = SqpStatus::kMaxIterations;
@@ -363,8 +364,8 @@ class SqpSolver {
     result_.iterations = static_cast<int>(result_.statistics.size());
     result_.cost = merit.cost;
     result_.constraint_violation = merit.violation;
-    for (int k = 0; k <= n_; ++k) result_.x[static_cast<std::size_t>(k)] = x_[static_cast<std::size_t>(k)];
-    for (int k = 0; k < n_; ++k) result_.u[static_cast<std::size_t>(k)] = u_[static_cast<std::size_t>(k)];
+    std::copy(x_.begin(), x_.end(), result_.x.begin());
+    std::copy(u_.begin(), u_.end(), result_.u.begin());
     if (hasSolution(last_qp)) {
       // Swapping hands the QP's buffers to the result without copying; the solver's buffers
       // (same sizes) are overwritten by the next QP.
