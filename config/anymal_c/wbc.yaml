@@ -14,6 +14,7 @@ policy_validity: 0.05          # s the policy may be used before t_0 / after t_N
 max_policy_age: 0.25           # s after t_0 at which the policy is stale
 transition_time: 0.01          # s, stance-weight ramp at contact changes (0 = switch at once)
 leg_dynamics_feedforward: true # add the joint rows of b(q, v) (RNEA) on every leg
+swing_acceleration_feedforward: true  # add M_leg a*_j on swing legs (a* from the plan's v_j)
 use_measured_contacts: false   # false: a planned-stance foot pushes with the planned force even
                                # before it touches (closed loop: the OCP's swing constraint is on
                                # v_z only, a late foot would otherwise hover above the ground)

@@ -76,7 +76,8 @@ void validateWbcSettings(const WbcSettings& s) {
 WbcSettings loadWbcSettings(const ConfigNode& node) {
   if (!node.isMap()) throw ConfigError(node.where() + ": expected a map of WBC settings");
   node.expectKeys({"swing", "stance", "use_feedback_gains", "policy_validity", "max_policy_age",
-                   "transition_time", "leg_dynamics_feedforward", "use_measured_contacts",
+                   "transition_time", "leg_dynamics_feedforward", "swing_acceleration_feedforward",
+                   "use_measured_contacts",
                    "safe_mode", "torque_limit"});
   WbcSettings s;
   s.swing = readGains(node, "swing");
@@ -90,6 +91,7 @@ WbcSettings loadWbcSettings(const ConfigNode& node) {
   }
   s.transition_time = readNonNegative(node, "transition_time", "s");
   s.leg_dynamics_feedforward = node.get<bool>("leg_dynamics_feedforward");
+  s.swing_acceleration_feedforward = node.get<bool>("swing_acceleration_feedforward");
   s.use_measured_contacts = node.get<bool>("use_measured_contacts");
   s.safe_mode.gains = readGains(node, "safe_mode", {"blend_time"});
   s.safe_mode.blend_time = readNonNegative(node.child("safe_mode"), "blend_time", "s");

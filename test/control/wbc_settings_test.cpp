@@ -58,6 +58,7 @@ TEST(WbcSettings, ShippedFileEqualsTheDocumentedDefaults) {
   EXPECT_EQ(loaded.max_policy_age, defaults.max_policy_age);
   EXPECT_EQ(loaded.transition_time, defaults.transition_time);
   EXPECT_EQ(loaded.leg_dynamics_feedforward, defaults.leg_dynamics_feedforward);
+  EXPECT_EQ(loaded.swing_acceleration_feedforward, defaults.swing_acceleration_feedforward);
   EXPECT_EQ(loaded.use_measured_contacts, defaults.use_measured_contacts);
   EXPECT_EQ(loaded.safe_mode.gains.kp, defaults.safe_mode.gains.kp);
   EXPECT_EQ(loaded.safe_mode.gains.kd, defaults.safe_mode.gains.kd);

@@ -305,50 +305,69 @@ WbcSettings feedbackSettings() {
   return s;
 }
 
-TEST(WholeBodyControllerSim, SwingLegTracksASinusoidWhileThreeLegsHoldTheRobot) {
-  ClosedLoop loop(feedbackSettings());
+struct SwingOutcome {
+  double rms = 0.0, max_error = 0.0, max_foot_rise = 0.0, max_tilt = 0.0, max_base_error = 0.0;
+  int lf_contacts_mid_swing = 0, non_foot_contacts = 0;
+};
+
+// Runs the three-legged swing plan (three 1 Hz cycles) and measures LF's joint tracking from
+// half a second into the swing on.
+SwingOutcome runSwing(const WbcSettings& settings) {
+  ClosedLoop loop(settings);
   const SwingPlan plan = makeSwingPlan(loop.sim());
-  const double t_end = plan.t_swing + 3.0;  // three swing cycles
+  const double t_end = plan.t_swing + 3.0;
   Policy policy = testing::policyFromFunction(0.0, t_end, 450, plan);  // 10 ms nodes
   for (int k = 0; k < policy.horizon(); ++k) policy.gains[k] = plan.gain(policy.times[k]);
   PolicySample sample;
-  double sum_sq = 0.0, max_error = 0.0, max_foot_rise = 0.0, max_tilt = 0.0;
-  double max_base_error = 0.0;
-  int n = 0, lf_contacts_mid_swing = 0;
+  SwingOutcome out;
+  double sum_sq = 0.0;
+  int n = 0;
   const double foot_z0 = loop.sim().footPositions()[0].z();
   for (int k = 0; k < static_cast<int>(t_end * 1000); ++k) {
-    ASSERT_EQ(loop.step(policy), WbcStatus::kOk);
+    EXPECT_EQ(loop.step(policy), WbcStatus::kOk);
     const double t = loop.sim().time();
     const Eigen::Vector3d theta = loop.sim().base().theta_WB;
-    max_tilt = std::max({max_tilt, std::abs(theta.y()), std::abs(theta.z())});
-    max_base_error =
-        std::max(max_base_error, (loop.sim().base().p_WB - plan.basePosition(t)).norm());
+    out.max_tilt = std::max({out.max_tilt, std::abs(theta.y()), std::abs(theta.z())});
+    out.max_base_error =
+        std::max(out.max_base_error, (loop.sim().base().p_WB - plan.basePosition(t)).norm());
     if (t > plan.t_swing + 0.5) {
       policy.evaluate(t, &sample);
       const Eigen::Vector3d e = sample.x.segment<3>(state_index::jointPositions(0)) -
                                 loop.sim().jointPositions().head<3>();
       sum_sq += e.squaredNorm() / 3.0;
-      max_error = std::max(max_error, e.cwiseAbs().maxCoeff());
+      out.max_error = std::max(out.max_error, e.cwiseAbs().maxCoeff());
       ++n;
-      max_foot_rise = std::max(max_foot_rise, loop.sim().footPositions()[0].z() - foot_z0);
+      out.max_foot_rise = std::max(out.max_foot_rise, loop.sim().footPositions()[0].z() - foot_z0);
       const double phase = std::fmod(t - plan.t_swing, 1.0 / plan.frequency) * plan.frequency;
       if (phase > 0.2 && phase < 0.8 && loop.sim().contacts().foot_in_contact[0]) {
-        ++lf_contacts_mid_swing;
+        ++out.lf_contacts_mid_swing;
       }
     }
   }
-  const double rms = std::sqrt(sum_sq / n);
-  std::printf("swing LF: joint RMS error %.4f rad, max %.4f rad, foot rise %.3f m; base error "
-              "max %.4f m, max |pitch|,|roll| %.4f rad, saturation %.4f\n",
-              rms, max_error, max_foot_rise, max_base_error, max_tilt,
-              loop.wbc().info().saturationFraction());
-  EXPECT_GT(max_foot_rise, 0.1);  // the swing is a real one
-  EXPECT_LT(rms, 0.01);
-  EXPECT_LT(max_error, 0.025);
-  EXPECT_EQ(lf_contacts_mid_swing, 0);
-  EXPECT_EQ(loop.maxNonFootContacts(), 0);
-  EXPECT_LT(max_base_error, 0.01);
-  EXPECT_LT(max_tilt, 0.02);
+  out.rms = std::sqrt(sum_sq / n);
+  out.non_foot_contacts = loop.maxNonFootContacts();
+  std::printf("swing LF (acceleration feed-forward %s): joint RMS error %.4f rad, max %.4f rad, "
+              "foot rise %.3f m; base error max %.4f m, max |pitch|,|roll| %.4f rad\n",
+              settings.swing_acceleration_feedforward ? "on" : "off", out.rms, out.max_error,
+              out.max_foot_rise, out.max_base_error, out.max_tilt);
+  return out;
+}
+
+TEST(WholeBodyControllerSim, SwingLegTracksASinusoidWhileThreeLegsHoldTheRobot) {
+  const SwingOutcome out = runSwing(feedbackSettings());
+  EXPECT_GT(out.max_foot_rise, 0.1);  // the swing is a real one
+  EXPECT_LT(out.rms, 0.005);
+  EXPECT_LT(out.max_error, 0.01);
+  EXPECT_EQ(out.lf_contacts_mid_swing, 0);
+  EXPECT_EQ(out.non_foot_contacts, 0);
+  EXPECT_LT(out.max_base_error, 0.01);
+  EXPECT_LT(out.max_tilt, 0.02);
+
+  // The acceleration feed-forward is what makes the swing PD's job small.
+  WbcSettings pd_only = feedbackSettings();
+  pd_only.swing_acceleration_feedforward = false;
+  const SwingOutcome without = runSwing(pd_only);
+  EXPECT_LT(out.rms, 0.5 * without.rms);
 }
 
 TEST(WholeBodyControllerSim, StalePolicyGivesSafeModeAndTheRobotKeepsStanding) {

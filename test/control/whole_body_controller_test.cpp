@@ -31,6 +31,7 @@ WbcSettings forceOnlySettings() {
   s.swing = JointPdGains{};
   s.stance = JointPdGains{};
   s.leg_dynamics_feedforward = false;
+  s.swing_acceleration_feedforward = false;
   s.transition_time = 0.0;
   s.max_policy_age = std::numeric_limits<double>::infinity();  // hand-made 1 s policies
   return s;
@@ -141,6 +142,45 @@ TEST(WholeBodyController, SwingLegsArePdOnThePlanAndIgnoreTheirPlannedForce) {
     const Eigen::Vector3d raw = wbc.info().tau_unsaturated.segment<3>(j0);
     EXPECT_LT((raw - expected).norm(), 1e-9 * expected.norm()) << "leg " << leg;
     EXPECT_EQ(wbc.info().stance_weight[leg], contacts.inContact(leg) ? 1.0 : 0.0);
+  }
+}
+
+TEST(WholeBodyController, SwingLegsGetTheirPlannedAccelerationTimesMujocoMassMatrix) {
+  // v_j of the plan grows linearly in time (a* = const per joint); the swing legs' torque
+  // gains M_leg a* with M_leg the leg's block of MuJoCo's mass matrix; stance legs gain nothing.
+  const RobotModel& model = anymalRobotModel();
+  testing::MujocoOracle oracle(repoPath("urdf/anymal_c.xml"), model);
+  WbcSettings s = forceOnlySettings();
+  WholeBodyController without(model, anymalLegFrames(), s);
+  s.swing_acceleration_feedforward = true;
+  WholeBodyController with(model, anymalLegFrames(), s);
+  std::mt19937 rng(13);
+  Eigen::VectorXd q, v;
+  randomState(rng, &q, &v);
+  const Eigen::VectorXd a_plan = testing::randomVector(12, rng, 50.0);
+  const ContactFlags contacts = ContactFlags::parse("LF_RH");
+  const Policy policy = testing::policyFromFunction(
+      0.0, 0.3, 20, [&](double t, StateVector* x, InputVector* u, ContactFlags* c) {
+        *x = standingState(q.head<3>(), q.tail<12>());
+        u->setZero();
+        u->tail<12>() = a_plan * (t + 0.0075);  // t_mid of the interval starting at t
+        *c = contacts;
+      });
+  JointTorques tau_without, tau_with;
+  ASSERT_EQ(without.compute(policy, 0.1, q, v, &tau_without), WbcStatus::kOk);
+  ASSERT_EQ(with.compute(policy, 0.1, q, v, &tau_with), WbcStatus::kOk);
+  oracle.set(q, v, Eigen::VectorXd::Zero(18));
+  const Eigen::MatrixXd T = oracle.velocityMap(q);
+  const Eigen::MatrixXd M = T.transpose() * oracle.massMatrix() * T;
+  for (int leg = 0; leg < 4; ++leg) {
+    const int j0 = 3 * leg;
+    const Eigen::Vector3d change =
+        (with.info().tau_unsaturated - without.info().tau_unsaturated).segment<3>(j0);
+    const Eigen::Vector3d expected = contacts.inContact(leg)
+                                         ? Eigen::Vector3d::Zero()
+                                         : Eigen::Vector3d(M.block<3, 3>(6 + j0, 6 + j0) *
+                                                           a_plan.segment<3>(j0));
+    EXPECT_LT((change - expected).norm(), 1e-6 * std::max(1.0, expected.norm())) << "leg " << leg;
   }
 }
 

@@ -57,6 +57,11 @@ struct WbcSettings {
   /// Add the joint rows of the bias forces b(q, v) (gravity, Coriolis, centrifugal; RNEA at the
   /// measured state) as feed-forward on every leg.
   bool leg_dynamics_feedforward = true;
+  /// Add M_leg a*_j on swing legs (M_leg the leg's 3x3 block of the joint-space inertia, CRBA;
+  /// a*_j the planned joint acceleration, the central difference of the policy's piecewise
+  /// constant v_j). A trot swing accelerates the HFE by ~80 rad/s², i.e. ~20 N·m that the PD
+  /// would otherwise have to produce from a tracking error.
+  bool swing_acceleration_feedforward = true;
   /// Use measured contacts in the tracking law (when compute() is given them): a planned-stance
   /// foot without measured contact (late touchdown) gets the swing law on the planned joints
   /// instead of a force it cannot produce. Off by default: in the closed loop the planned
@@ -77,7 +82,8 @@ void validateWbcSettings(const WbcSettings& settings);
 /// Reads WbcSettings from a YAML map with ALL of these keys:
 ///   swing: {kp: [HAA, HFE, KFE], kd: [..]},  stance: {kp, kd},  use_feedback_gains: bool,
 ///   policy_validity: s,  max_policy_age: s,  transition_time: s,
-///   leg_dynamics_feedforward: bool,  use_measured_contacts: bool,
+///   leg_dynamics_feedforward: bool,  swing_acceleration_feedforward: bool,
+///   use_measured_contacts: bool,
 ///   safe_mode: {kp, kd, blend_time},  torque_limit: urdf | N·m.
 /// Missing, unknown or malformed keys throw ConfigError naming the file and the key.
 WbcSettings loadWbcSettings(const ConfigNode& node);

@@ -17,10 +17,13 @@
 ///     measured state: gravity, Coriolis and centrifugal forces of the legs, including those
 ///     caused by the base motion). With v̇ = 0 this is exactly the joint rows of the full
 ///     inverse dynamics τ = [M v̇ + b − Σ J_iᵀ f_i]_joints, i.e. the per-leg form is not an
-///     approximation of the full one except for the acceleration term. The acceleration term is
-///     left out: the policy holds v_j piecewise constant (zero-order hold, policy.h), so its
-///     derivative is a train of impulses, and the base acceleration of a trot moves ~2 kg legs
-///     by a few N·m at most.
+///     approximation of the full one except for the acceleration term M_j· v̇. Of that term only
+///     the swing legs' own part M_leg a*_j is kept (settings.swing_acceleration_feedforward):
+///     a trot swing accelerates the HFE by ~80 rad/s² against M_HFE ≈ 0.28 kg m², ~20 N·m.
+///     a*_j is the central difference of the policy's v_j, which the policy holds piecewise
+///     constant (zero-order hold, policy.h). The base-acceleration part M_jb v̇_b is a few N·m
+///     (≈ 2.3 N·m at the HFE for 5 m/s² vertically, CRBA at the standing pose) and on stance legs
+///     it largely cancels against their own joint accelerations; it is left out.
 ///  3. Stance PD. A low-gain PD on the planned joints (settings.stance) is added on stance
 ///     legs. With the feet on the ground the leg PDs act as a spring-damper on the base pose:
 ///     the only regulation of the base when the MPC feedback gains are off, and the only
@@ -74,6 +77,7 @@
 #include "legged_nmpc/common/check.h"
 #include "legged_nmpc/control/wbc_settings.h"
 #include "legged_nmpc/model/centroidal.h"
+#include "legged_nmpc/model/crba.h"
 #include "legged_nmpc/model/kinematics.h"
 #include "legged_nmpc/model/leg_frames.h"
 #include "legged_nmpc/model/rnea.h"
@@ -271,6 +275,11 @@ class WholeBodyController {
       info_.u.noalias() += (*sample.K) * ds_;
     }
     computeLegDynamics(q, v);
+    const bool accel_ff = settings_.swing_acceleration_feedforward && sample.contacts.numSwing() > 0;
+    if (accel_ff) {
+      plannedJointAcceleration(policy, sample.interval);
+      crba(model_, data_, q);
+    }
     info_.planned_contacts = sample.contacts;
     const bool use_measured = measured != nullptr && settings_.use_measured_contacts;
     ContactFlags effective = sample.contacts;
@@ -297,6 +306,10 @@ class WholeBodyController {
           b_j_.segment<3>(j0) - w * (legJacobian(data_, leg).transpose() * f_W) +
           kp.cwiseProduct(q_plan - q.segment<3>(6 + j0)) +
           kd.cwiseProduct(v_plan - v.segment<3>(6 + j0));
+      if (accel_ff && w < 1.0) {
+        tau_raw_.segment<3>(j0).noalias() +=
+            (1.0 - w) * (data_.M.block<3, 3>(6 + j0, 6 + j0) * a_plan_.segment<3>(j0));
+      }
     }
     weights_initialized_ = true;
     return tau_raw_.allFinite();
@@ -317,6 +330,27 @@ class WholeBodyController {
     const Eigen::Matrix3d AAt = A * A.transpose() + 1e-6 * Eigen::Matrix3d::Identity();
     const Eigen::Vector3d b(model_.totalMass() * kGravity, 0.0, 0.0);
     f_support_ = (A.transpose() * (AAt.inverse() * b)).cwiseMax(0.0);  // 3x3: closed form
+  }
+
+  // Planned joint accelerations a_plan_ (12) around interval k: the policy's v_j is constant
+  // per interval, so difference the neighbouring intervals over the distance of their midpoints
+  // (one-sided at the ends; zero for a one-interval policy).
+  void plannedJointAcceleration(const Policy& policy, int k) {
+    const int n = policy.horizon();
+    const int k0 = std::max(k - 1, 0), k1 = std::min(k + 1, n - 1);
+    if (k1 == k0) {
+      a_plan_.setZero();
+      return;
+    }
+    auto mid = [&policy](int i) {
+      return 0.5 * (policy.times[static_cast<std::size_t>(i)] +
+                    policy.times[static_cast<std::size_t>(i) + 1]);
+    };
+    const double dt = mid(k1) - mid(k0);
+    a_plan_ = (policy.inputs[static_cast<std::size_t>(k1)].tail<kNumJoints>() -
+               policy.inputs[static_cast<std::size_t>(k0)].tail<kNumJoints>()) /
+              dt;
+    if (!a_plan_.allFinite()) a_plan_.setZero();
   }
 
   // The safe-mode posture law (file comment) into tau_raw_; q, v must be finite.
@@ -439,6 +473,7 @@ class WholeBodyController {
   StateVector s_meas_ = StateVector::Zero();
   StateVector ds_ = StateVector::Zero();
   Vector12 b_j_ = Vector12::Zero();
+  Vector12 a_plan_ = Vector12::Zero();
   Eigen::Vector4d f_support_ = Eigen::Vector4d::Zero();
   JointTorques tau_raw_ = JointTorques::Zero();
   JointTorques last_tau_ = JointTorques::Zero();
