@@ -18,6 +18,7 @@ LEGGED_NMPC_PACKAGES=(
   libstd-msgs-dev libdiagnostic-msgs-dev
   colcon python3-colcon-ros python3-colcon-cmake
   python3-matplotlib
+  xvfb xauth libglfw3-dev libgl1-mesa-dri ffmpeg
 )
 
 _as_root() {
