@@ -238,6 +238,7 @@ if(LEGGED_NMPC_BUILD_TESTS)
   file(GLOB_RECURSE LEGGED_NMPC_TEST_SOURCES CONFIGURE_DEPENDS
     ${CMAKE_CURRENT_SOURCE_DIR}/test/*_test.cpp)
   list(FILTER LEGGED_NMPC_TEST_SOURCES EXCLUDE REGEX "/test/consumer/")
+  list(FILTER LEGGED_NMPC_TEST_SOURCES EXCLUDE REGEX "/test/ros/")
   foreach(_src ${LEGGED_NMPC_TEST_SOURCES})
     get_filename_component(_name ${_src} NAME_WE)
     get_filename_component(_dir ${_src} DIRECTORY)
