@@ -1,0 +1,283 @@
+// rostest node of the closed loop through ROS (test/ros/trot.test, gait_switch.test,
+// mpc_killed.test): sim + mpc + wbc of launch/trot.launch in lockstep. One binary, the .test
+// file selects the case with --gtest_filter and sets its parameters.
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <geometry_msgs/Twist.h>
+#include <legged_nmpc/RobotState.h>
+#include <nav_msgs/Path.h>
+#include <std_msgs/String.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "legged_nmpc/control/wbc_settings.h"
+#include "legged_nmpc/runner/run_metrics.h"
+#include "ros/ros_test_utils.h"
+
+namespace legged_nmpc {
+namespace {
+
+using ros_test::Latest;
+
+std::string value(const diagnostic_msgs::DiagnosticStatus& s, const std::string& key) {
+  for (const auto& kv : s.values) {
+    if (kv.key == key) return kv.value;
+  }
+  return "";
+}
+
+bool finite(const geometry_msgs::Point& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
+
+/// Everything the checks need, recorded from the topics.
+class Recorder {
+ public:
+  explicit Recorder(ros::NodeHandle& nh) {
+    state_ = std::make_unique<Latest<RobotState>>(nh, "robot_state");
+    state_->onMessage([this](const RobotState& s) { onState(s); });
+    diag_sub_ = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
+        "/diagnostics", 100, [this](const diagnostic_msgs::DiagnosticArray::ConstPtr& msg) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          for (const auto& s : msg->status) {
+            if (s.name == "mpc") {
+              mpc_levels_.push_back(s.level);
+              last_mpc_ = s;
+              gaits_seen_.push_back(value(s, "gait"));
+              commands_seen_.insert(value(s, "command"));
+            } else if (s.name == "wbc") {
+              if (value(s, "safe_mode") == "true") {
+                const double since = std::stod(value(s, "safe_mode_since"));
+                if (safe_entries_.empty() || safe_entries_.back() != since) {
+                  safe_entries_.push_back(since);
+                }
+              }
+            }
+          }
+        });
+    markers_ = std::make_unique<Latest<visualization_msgs::MarkerArray>>(nh, "mpc_markers");
+    path_ = std::make_unique<Latest<nav_msgs::Path>>(nh, "mpc_base_path");
+  }
+
+  void onState(const RobotState& s) {
+    // Called under Latest's lock; our own data under mutex_.
+    std::lock_guard<std::mutex> lock(mutex_);
+    RunSample sample;
+    sample.t = s.header.stamp.toSec();
+    if (!samples_.empty() && sample.t <= samples_.back().t) return;  // republished
+    sample.p_WB = Eigen::Vector3d(s.q[0], s.q[1], s.q[2]);
+    sample.theta_WB = Eigen::Vector3d(s.q[3], s.q[4], s.q[5]);
+    sample.v_WB = Eigen::Vector3d(s.v[0], s.v[1], s.v[2]);
+    sample.non_foot_contacts = s.non_foot_contacts;
+    samples_.push_back(sample);
+    const std::string fall = fallReason(sample, FallCriteria{});
+    if (!fall.empty() && fall_.empty()) {
+      fall_ = fall;
+      fall_time_ = sample.t;
+    }
+  }
+
+  bool waitForTime(double t, double wall_timeout) {
+    return state_->waitFor([&](const RobotState& s) { return s.header.stamp.toSec() >= t; },
+                           wall_timeout);
+  }
+  double now() const { return state_->latest() ? state_->latest()->header.stamp.toSec() : 0.0; }
+
+  // Sample nearest to t (samples are 1 ms apart).
+  RunSample at(double t) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const RunSample& s : samples_) {
+      if (s.t >= t - 1e-9) return s;
+    }
+    return samples_.empty() ? RunSample{} : samples_.back();
+  }
+  // Mean forward velocity over [t0, t1].
+  double meanVx(double t0, double t1) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    double sum = 0.0;
+    int n = 0;
+    for (const RunSample& s : samples_) {
+      if (s.t >= t0 && s.t <= t1) {
+        sum += s.v_WB.x();
+        ++n;
+      }
+    }
+    return n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN();
+  }
+
+  std::unique_ptr<Latest<RobotState>> state_;
+  std::unique_ptr<Latest<visualization_msgs::MarkerArray>> markers_;
+  std::unique_ptr<Latest<nav_msgs::Path>> path_;
+  ros::Subscriber diag_sub_;
+  mutable std::mutex mutex_;
+  std::vector<RunSample> samples_;
+  std::string fall_;
+  double fall_time_ = -1.0;
+  std::vector<int> mpc_levels_;
+  diagnostic_msgs::DiagnosticStatus last_mpc_;
+  std::vector<std::string> gaits_seen_;
+  std::set<std::string> commands_seen_;
+  std::vector<double> safe_entries_;  // sim times at which the wbc entered its safe mode
+};
+
+class ThroughRos : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    nh_ = std::make_unique<ros::NodeHandle>();
+    pnh_ = std::make_unique<ros::NodeHandle>("~");
+    rec_ = std::make_unique<Recorder>(*nh_);
+    stand_time_ = pnh_->param("stand_time", 0.5);
+    wall_timeout_ = pnh_->param("wall_timeout", 600.0);
+    ASSERT_TRUE(rec_->state_->waitForAny(60.0)) << "no robot_state";
+  }
+
+  void expectNoFall() {
+    std::lock_guard<std::mutex> lock(rec_->mutex_);
+    EXPECT_EQ(rec_->fall_, "") << "fell at " << rec_->fall_time_ << " s";
+  }
+
+  std::unique_ptr<ros::NodeHandle> nh_, pnh_;
+  std::unique_ptr<Recorder> rec_;
+  double stand_time_ = 0.5;
+  double wall_timeout_ = 600.0;
+};
+
+// 0.5 m/s for `duration` s of sim time: distance, no fall, solver OK; a NaN cmd_vel in the
+// middle is rejected and the robot keeps trotting; every marker topic is finite, in "world".
+TEST_F(ThroughRos, TrotsRejectsNanCommandsAndPublishesMarkers) {
+  const double duration = pnh_->param("duration", 10.0);
+  const double min_distance = pnh_->param("min_distance", 4.0);
+  const double nan_time = pnh_->param("nan_time", 5.0);
+  ros::Publisher cmd_pub = nh_->advertise<geometry_msgs::Twist>("cmd_vel", 1);
+
+  const double t_start = stand_time_;
+  const double t_end = t_start + duration;
+  ASSERT_TRUE(rec_->waitForTime(nan_time, wall_timeout_)) << "sim time stuck at " << rec_->now();
+  geometry_msgs::Twist nan_cmd;
+  nan_cmd.linear.x = std::numeric_limits<double>::quiet_NaN();
+  cmd_pub.publish(nan_cmd);
+  ros::WallDuration(0.05).sleep();
+  cmd_pub.publish(nan_cmd);
+  ASSERT_TRUE(rec_->waitForTime(t_end, wall_timeout_)) << "sim time stuck at " << rec_->now();
+
+  expectNoFall();
+  const RunSample a = rec_->at(t_start), b = rec_->at(t_end);
+  const double distance = (b.p_WB - a.p_WB).head<2>().norm();
+  EXPECT_GE(distance, min_distance);
+  EXPECT_GT(rec_->meanVx(nan_time + 1.0, t_end), 0.3) << "still trotting after the NaN command";
+  {
+    std::lock_guard<std::mutex> lock(rec_->mutex_);
+    ASSERT_FALSE(rec_->mpc_levels_.empty()) << "no mpc /diagnostics";
+    int errors = 0;
+    for (int level : rec_->mpc_levels_) errors += level == diagnostic_msgs::DiagnosticStatus::ERROR;
+    EXPECT_EQ(errors, 0);
+    EXPECT_EQ(rec_->last_mpc_.level, diagnostic_msgs::DiagnosticStatus::OK)
+        << rec_->last_mpc_.message;
+    for (const std::string& c : rec_->commands_seen_) {
+      EXPECT_EQ(c.find("nan"), std::string::npos) << "the NaN command reached the MPC: " << c;
+    }
+  }
+
+  // Markers.
+  ASSERT_TRUE(rec_->markers_->waitForAny(5.0));
+  ASSERT_TRUE(rec_->path_->waitForAny(5.0));
+  const auto markers = rec_->markers_->latest();
+  std::set<std::string> ns;
+  for (const auto& m : markers->markers) {
+    ns.insert(m.ns);
+    EXPECT_EQ(m.header.frame_id, "world") << m.ns;
+    EXPECT_TRUE(finite(m.pose.position)) << m.ns;
+    EXPECT_TRUE(std::isfinite(m.scale.x) && std::isfinite(m.scale.y) && std::isfinite(m.scale.z));
+    if (m.type == visualization_msgs::Marker::LINE_STRIP ||
+        m.type == visualization_msgs::Marker::TRIANGLE_LIST ||
+        m.type == visualization_msgs::Marker::ARROW) {
+      EXPECT_FALSE(m.points.empty()) << m.ns << " " << m.id;
+    }
+    for (const auto& p : m.points) EXPECT_TRUE(finite(p)) << m.ns << " " << m.id;
+  }
+  for (const char* expected :
+       {"foot_trajectory", "contact_force", "friction_cone", "com", "support_polygon"}) {
+    EXPECT_EQ(ns.count(expected), 1u) << expected;
+  }
+  const auto path = rec_->path_->latest();
+  EXPECT_EQ(path->header.frame_id, "world");
+  ASSERT_FALSE(path->poses.empty());
+  for (const auto& pose : path->poses) EXPECT_TRUE(finite(pose.pose.position));
+}
+
+// trot -> pace -> trot through the `gait` topic without a fall.
+TEST_F(ThroughRos, SwitchesGaitsWithoutFalling) {
+  ros::Publisher gait_pub = nh_->advertise<std_msgs::String>("gait", 1, true);
+  const std::vector<std::pair<double, std::string>> sequence = {
+      {stand_time_ + 2.0, "pace"}, {stand_time_ + 5.0, "trot"}};
+  for (const auto& [t, gait] : sequence) {
+    ASSERT_TRUE(rec_->waitForTime(t, wall_timeout_)) << "sim time stuck at " << rec_->now();
+    std_msgs::String msg;
+    msg.data = gait;
+    gait_pub.publish(msg);
+  }
+  ASSERT_TRUE(rec_->waitForTime(stand_time_ + 8.0, wall_timeout_));
+  expectNoFall();
+  std::lock_guard<std::mutex> lock(rec_->mutex_);
+  std::vector<std::string> order;
+  for (const std::string& g : rec_->gaits_seen_) {
+    if (order.empty() || order.back() != g) order.push_back(g);
+  }
+  const std::vector<std::string> expected = {"trot", "pace", "trot"};
+  std::vector<std::string> tail(order.end() - std::min(order.size(), std::size_t{3}), order.end());
+  EXPECT_EQ(tail, expected);
+}
+
+// Killing the mpc node: the wbc enters its safe mode within the policy's validity window and
+// the robot, standing, does not fall.
+TEST_F(ThroughRos, WbcGoesToSafeModeWhenTheMpcDies) {
+  const WbcSettings wbc =
+      loadWbcSettings(std::string(LEGGED_NMPC_SOURCE_DIR) + "/config/anymal_c/wbc.yaml");
+  const double kill_time = pnh_->param("kill_time", 2.0);
+  ASSERT_TRUE(rec_->waitForTime(kill_time, wall_timeout_));
+  std::size_t entries_before = 0;
+  {
+    std::lock_guard<std::mutex> lock(rec_->mutex_);
+    entries_before = rec_->safe_entries_.size();
+    for (double t : rec_->safe_entries_) {
+      EXPECT_LT(t, stand_time_) << "safe mode while the mpc runs";
+    }
+  }
+  ASSERT_EQ(std::system("rosnode kill /mpc > /dev/null"), 0);
+  const double t_kill = rec_->now();
+  ASSERT_TRUE(rec_->waitForTime(t_kill + 3.0, wall_timeout_)) << "sim stuck at " << rec_->now();
+  expectNoFall();
+  std::lock_guard<std::mutex> lock(rec_->mutex_);
+  ASSERT_GT(rec_->safe_entries_.size(), entries_before) << "the wbc never reported safe mode";
+  const double safe_since = rec_->safe_entries_[entries_before];
+  // The last policy started at or before t_kill; it is stale at most max_policy_age after its
+  // start (or policy_validity after its end).
+  EXPECT_LE(safe_since, t_kill + std::max(wbc.max_policy_age, wbc.policy_validity) + 1e-3);
+  EXPECT_GE(safe_since, t_kill - 0.1);
+  EXPECT_EQ(rec_->safe_entries_.size(), entries_before + 1) << "it stays in safe mode";
+}
+
+}  // namespace
+}  // namespace legged_nmpc
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "through_ros_test");
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const int result = RUN_ALL_TESTS();
+  spinner.stop();
+  ros::shutdown();
+  return result;
+}
