@@ -94,7 +94,7 @@ RunMetrics computeMetrics(const std::vector<RunSample>& samples, double wall_tim
     if (i > 0) m.distance_travelled += (s.p_WB - samples[i - 1].p_WB).head<2>().norm();
     m.max_horizontal_drift =
         std::max(m.max_horizontal_drift, (s.p_WB - first.p_WB).head<2>().norm());
-    if (std::isfinite(s.friction_margin)) {
+    if (std::isfinite(s.friction_margin) && s.t >= options.startup_time) {
       m.min_friction_margin = std::isfinite(m.min_friction_margin)
                                   ? std::min(m.min_friction_margin, s.friction_margin)
                                   : s.friction_margin;

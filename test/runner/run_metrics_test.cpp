@@ -102,6 +102,7 @@ TEST(RunMetricsTest, HeightAttitudeSolveTimesFrictionAndSaturation) {
     log[i].saturated_joints = i < 100 ? 12 : 0;
   }
   log[3].friction_margin = std::nan("");  // no foot in contact: ignored
+  log[50].friction_margin = 0.0;          // inside the start-up time: ignored
   const RunMetrics m = computeMetrics(log, 2.0);
   EXPECT_NEAR(m.base_height.min, 0.5, 1e-12);
   EXPECT_NEAR(m.base_height.max, 0.6, 1e-12);

@@ -45,6 +45,9 @@ std::string fallReason(const RunSample& s, const FallCriteria& criteria = {});
 struct MetricsOptions {
   /// Tracking windows start this long after each command change (s).
   double settle_time = 1.5;
+  /// The friction margin ignores the first startup_time seconds (s): the robot is reset with
+  /// its feet just touching the floor and the first contact impulse slides them a little.
+  double startup_time = 0.1;
   FallCriteria fall;
 };
 
@@ -77,6 +80,8 @@ struct RunMetrics {
   double solve_p50 = 0.0, solve_p99 = 0.0, solve_max = 0.0;  ///< mpc_solve_ms (ms)
   int mpc_updates = 0;
   int sqp_failures = 0;
+  /// min friction margin of the sim's contact forces after the start-up (RunSample; NaN if no
+  /// foot was in contact).
   double min_friction_margin = std::numeric_limits<double>::quiet_NaN();
   double torque_saturation_fraction = 0.0;  ///< saturated joint samples / all joint samples
 };
