@@ -89,7 +89,9 @@ TEST(RiccatiSolver, MatchesSparseReferenceOnSmallProblemsWithVaryingSizes) {
       dims.nc_max.push_back(dims.nu.back());
     }
     std::vector<int> nc;
-    for (int k = 0; k < n; ++k) nc.push_back(std::uniform_int_distribution<int>(0, dims.nu[k])(rng));
+    for (int k = 0; k < n; ++k) {
+      nc.push_back(std::uniform_int_distribution<int>(0, dims.nu[k])(rng));
+    }
     LqProblem problem(dims);
     fillRandomLqProblem(nc, rng, &problem);
     SCOPED_TRACE(trial);
@@ -155,7 +157,8 @@ TEST(RiccatiSolver, RecoversManufacturedSolution) {
     LqStage& s = problem.stage(k);
     s.b = x[k + 1] - s.A * x[k] - s.B * u[k];
     s.e() = -(s.C() * x[k] + s.D() * u[k]);
-    s.r = -(s.R * u[k] + s.S * x[k] + s.B.transpose() * lam[k + 1] + s.D().transpose() * nu_star[k]);
+    s.r = -(s.R * u[k] + s.S * x[k] + s.B.transpose() * lam[k + 1] +
+            s.D().transpose() * nu_star[k]);
     s.q = -(s.Q * x[k] + s.S.transpose() * u[k] + s.A.transpose() * lam[k + 1] - lam[k] +
             s.C().transpose() * nu_star[k]);
   }

@@ -82,7 +82,7 @@ TEST(SparseKktSolver, ReportsBadInput) {
   LqSolution s(problem.dimensions());
   EXPECT_EQ(solver.solve(problem, &s), QpStatus::kRankDeficientConstraints);
   problem.stage(1).setNumConstraints(2);
-  // A duplicated equality row (C, D and e): the constraint Jacobian and the KKT matrix are singular.
+  // A duplicated equality row (C, D and e): constraint Jacobian and KKT matrix are singular.
   problem.stage(1).C().row(1) = problem.stage(1).C().row(0);
   problem.stage(1).D().row(1) = problem.stage(1).D().row(0);
   problem.stage(1).e()(1) = problem.stage(1).e()(0);

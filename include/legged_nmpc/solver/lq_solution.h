@@ -3,7 +3,8 @@
 /// Solution of an LqProblem: primal step, multipliers, feedback policy and value function.
 ///
 /// Multiplier convention: the Lagrangian of the LQ problem (lq_problem.h) is
-///   L = cost + lambda_0^T (dx0 - dx_0) + sum_k lambda_{k+1}^T (A_k dx_k + B_k du_k + b_k - dx_{k+1})
+///   L = cost + lambda_0^T (dx0 - dx_0)
+///            + sum_k lambda_{k+1}^T (A_k dx_k + B_k du_k + b_k - dx_{k+1})
 ///            + sum_k nu_k^T (C_k dx_k + D_k du_k + e_k),
 /// so that lambda_k = dV_k/d(dx_k) = P_k dx_k + p_k (the costate is the value-function gradient).
 

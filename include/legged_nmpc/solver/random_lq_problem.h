@@ -37,7 +37,8 @@ inline void fillRandomLqProblem(const std::vector<int>& nc, std::mt19937& rng,
   for (int k = 0; k < problem->horizon(); ++k) {
     LqStage& s = problem->stage(k);
     const int nx = s.nx(), nx1 = s.nxNext(), nu = s.nu();
-    s.A = Eigen::MatrixXd::Identity(nx1, nx) + 0.3 / std::sqrt(nx) * randomGaussianMatrix(nx1, nx, rng);
+    s.A = Eigen::MatrixXd::Identity(nx1, nx) +
+          0.3 / std::sqrt(nx) * randomGaussianMatrix(nx1, nx, rng);
     s.B = randomGaussianMatrix(nx1, nu, rng) / std::sqrt(std::max(nu, 1));
     s.b = randomGaussianMatrix(nx1, 1, rng);
     const Eigen::MatrixXd h = randomSpdMatrix(nx + nu, hessian_eps, rng);
