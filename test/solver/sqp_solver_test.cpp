@@ -136,6 +136,11 @@ TEST(SqpSolverLq, OneIterationAlreadyGivesTheSolution) {
   EXPECT_LT(maxDifference(r.u, fx.reference.du), 1e-8);
   EXPECT_EQ(r.statistics[0].alpha, 1.0);
   EXPECT_LT(r.constraint_violation, 1e-10);
+  // The gains are computed inside the last allowed iteration here (not afterwards).
+  for (int k = 0; k < kLqHorizon; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    EXPECT_LT((r.K[i] - fx.riccati_solution.K[i]).cwiseAbs().maxCoeff(), 1e-9) << "stage " << k;
+  }
 }
 
 TEST(SqpSolverLq, FeedforwardOnlyPolicyHasZeroGains) {

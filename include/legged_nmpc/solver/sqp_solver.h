@@ -74,7 +74,7 @@ class SqpSolver {
         nc_max_(problem.maxEqualityConstraints()),
         dims_(LqDimensions::uniform(n_, nx_, nu_, nc_max_)),
         lq_(dims_),
-        qp_(dims_),
+        qp_(dims_, riccatiSettings(settings)),
         solution_(dims_),
         pool_(settings.num_threads) {
     for (int t = 0; t < settings_.num_threads; ++t) {
@@ -158,6 +158,10 @@ class SqpSolver {
       stats.constraint_violation = merit.violation;
       stats.lq_approximation_ms = milliseconds(t0, t1);
 
+      // The feedback gains (a nu x nu x nx product per stage) are only needed from the last QP:
+      // computed in the last allowed iteration, or afterwards if the solve ends earlier.
+      gains_computed_ = settings_.use_feedback_policy && iteration + 1 == settings_.max_iterations;
+      qp_.setComputeFeedbackGains(gains_computed_);
       QpStatus qp = qp_.projectConstraints(lq_);
       const auto t2 = Clock::now();
       if (qp == QpStatus::kSuccess) {
@@ -359,6 +363,12 @@ class SqpSolver {
     return std::sqrt(sum / num_variables_);
   }
 
+  static RiccatiSettings riccatiSettings(const SqpSettings& settings) {
+    RiccatiSettings r;
+    r.compute_feedback_gains = settings.use_feedback_policy;
+    return r;
+  }
+
   void finish(SqpStatus status, const Merit& merit, QpStatus last_qp) {
     result_.status = status;
     result_.iterations = static_cast<int>(result_.statistics.size());
@@ -366,6 +376,13 @@ class SqpSolver {
     result_.constraint_violation = merit.violation;
     std::copy(x_.begin(), x_.end(), result_.x.begin());
     std::copy(u_.begin(), u_.end(), result_.u.begin());
+    if (hasSolution(last_qp) && settings_.use_feedback_policy && !gains_computed_) {
+      // Same LQ data and Riccati factors as that QP (the line search touches neither).
+      qp_.setComputeFeedbackGains(true);
+      if (qp_.recoverSolution(lq_, &solution_) != QpStatus::kSuccess) {
+        last_qp = QpStatus::kNumericalFailure;
+      }
+    }
     if (hasSolution(last_qp)) {
       // Swapping hands the QP's buffers to the result without copying; the solver's buffers
       // (same sizes) are overwritten by the next QP.
@@ -432,6 +449,7 @@ class SqpSolver {
   std::vector<char> ok_;                            // per node: evaluation succeeded
   std::vector<double> dt_;                          // interval durations Δt_k
   double num_variables_ = 1.0;                      // (N+1) nx + N nu
+  bool gains_computed_ = false;                     // the last QP computed K
   SqpResult result_;
 };
 
