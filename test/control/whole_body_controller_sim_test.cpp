@@ -49,7 +49,8 @@ class ClosedLoop {
   WbcStatus step(const Policy& policy) {
     q_ = sim_.state().q;
     v_ = sim_.state().v;
-    const WbcStatus status = wbc_.compute(policy, sim_.time(), q_, v_, measuredContacts(sim_), &tau_);
+    const WbcStatus status =
+        wbc_.compute(policy, sim_.time(), q_, v_, measuredContacts(sim_), &tau_);
     EXPECT_EQ(sim_.step(tau_), SimStatus::kOk);
     max_non_foot_contacts_ = std::max(max_non_foot_contacts_, sim_.contacts().non_foot_contacts);
     min_base_height_ = std::min(min_base_height_, sim_.base().p_WB.z());
@@ -74,8 +75,9 @@ class ClosedLoop {
 // Standing plan at the simulator's initial pose: m·g / 4 per foot, zero gains, all in stance.
 Policy standingPolicy(const MujocoSim& sim, double t0, double t1) {
   const double m = anymalRobotModel().totalMass();
-  return constantPolicy(standingState(sim.state().q.head<3>(), anymalLegFrames().default_joint_positions),
-                        standingInput(m, ContactFlags::stance()), ContactFlags::stance(), t0, t1);
+  return constantPolicy(
+      standingState(sim.state().q.head<3>(), anymalLegFrames().default_joint_positions),
+      standingInput(m, ContactFlags::stance()), ContactFlags::stance(), t0, t1);
 }
 
 TEST(WholeBodyControllerSim, StandsFiveSecondsOnAConstantStandingPlan) {
@@ -203,7 +205,8 @@ struct SwingPlan {
   Eigen::VectorXd configuration(double t) const {
     Eigen::VectorXd q = Eigen::VectorXd::Zero(18);
     q.head<3>() = basePosition(t);
-    q.tail<12>() = legInverseKinematics(q.head<3>(), p_WF, anymalLegFrames().default_joint_positions);
+    q.tail<12>() =
+        legInverseKinematics(q.head<3>(), p_WF, anymalLegFrames().default_joint_positions);
     q.segment<3>(6) += swingOffset(t);
     return q;
   }
@@ -408,8 +411,12 @@ TEST(WholeBodyControllerSim, SafeModeDuringASwingPutsTheFootDownAndStands) {
   for (int k = 0; k < 5000; ++k) {
     const double t = loop.sim().time();
     const WbcStatus status = loop.step(policy);
-    if (t < 2.0) ASSERT_EQ(status, WbcStatus::kOk) << "t = " << t;
-    if (t > 2.06) ASSERT_EQ(status, WbcStatus::kPolicyStale) << "t = " << t;
+    if (t < 2.0) {
+      ASSERT_EQ(status, WbcStatus::kOk) << "t = " << t;
+    }
+    if (t > 2.06) {
+      ASSERT_EQ(status, WbcStatus::kPolicyStale) << "t = " << t;
+    }
   }
   const std::array<bool, 4> contact = loop.sim().contacts().foot_in_contact;
   std::printf("safe mode from a swing: min base height %.3f m, final %.3f m, contacts %d%d%d%d\n",

@@ -118,7 +118,8 @@ TEST(WholeBodyController, SwingLegsArePdOnThePlanAndIgnoreTheirPlannedForce) {
   std::mt19937 rng(3);
   Eigen::VectorXd q, v;
   randomState(rng, &q, &v);
-  StateVector x = standingState(Eigen::Vector3d(0, 0, 0.5), anymalLegFrames().default_joint_positions);
+  const StateVector x =
+      standingState(Eigen::Vector3d(0, 0, 0.5), anymalLegFrames().default_joint_positions);
   InputVector u = InputVector::Zero();
   u.head<12>() = testing::randomVector(12, rng, 50.0);
   u.tail<12>() = testing::randomVector(12, rng, 1.0);
@@ -383,7 +384,8 @@ TEST(WholeBodyController, SafeModeBlendsFromTheHeldToTheDefaultPosture) {
   footJacobians(model, data, q);
   const Eigen::Vector4d f_z = wbc.info().support_forces;
   for (int leg = 0; leg < 4; ++leg) {
-    const Eigen::Vector3d ff = -legJacobian(data, leg).transpose() * Eigen::Vector3d(0, 0, f_z(leg));
+    const Eigen::Vector3d ff =
+        -legJacobian(data, leg).transpose() * Eigen::Vector3d(0, 0, f_z(leg));
     EXPECT_LT((tau_enter.segment<3>(3 * leg) - ff).norm(), 1e-9) << "leg " << leg;
   }
 }

@@ -27,8 +27,12 @@
 ///  3. Stance PD. A low-gain PD on the planned joints (settings.stance) is added on stance
 ///     legs. With the feet on the ground the leg PDs act as a spring-damper on the base pose:
 ///     the only regulation of the base when the MPC feedback gains are off, and the only
-///     damping of the closed kinematic chains (MuJoCo models no joint damping). Without it a
-///     constant standing plan drifts: any model error in m·g / 4 integrates into base motion.
+///     damping of the closed kinematic chains (MuJoCo models no joint damping). Without it
+///     nothing but the plan's forces holds the base, and any error in them (CoM offset, contact
+///     model) integrates into base motion. It is soft on purpose (it must not fight the plan):
+///     on three feet it cannot stop the robot tipping like an inverted pendulum; there the
+///     MPC's replanning or its feedback gains must act (the MuJoCo test with a hand-made
+///     three-legged plan tips without gains and holds 1 mm with them).
 ///  4. Feedback gains (optional, settings.use_feedback_gains): u = u* + K (s_meas − s*) with the
 ///     measured centroidal state s_meas = [h/m from A(q) v, p_WB, θ_WB, q_j] (the OCP's state,
 ///     state_input_layout.h; angle errors wrapped to (−π, π]). Both the forces and the planned
@@ -59,9 +63,9 @@
 /// in safe_mode.blend_time. Feet in contact: the measured ones if given, else all four. f_z,i
 /// is the static support of the robot where it stands (Σ f_z = m g, no moment about the CoM,
 /// minimum norm): m g / 4 each for a centred CoM, but the right split on three feet or with a
-/// shifted CoM, where an equal split would tip the robot. With a
-/// non-finite base state but finite joints the same law runs with a level base at rest (the
-/// leg gravity then is only approximate); with non-finite joints the last finite torque is held.
+/// shifted CoM, where an equal split would tip the robot. With a non-finite base state but
+/// finite joints the same law runs with a level base at rest (the leg gravity then is only
+/// approximate); with non-finite joints the last finite torque is held.
 ///
 /// compute() allocates nothing and never throws except for arguments of the wrong size (a
 /// programming error, std::invalid_argument naming expected vs. got).
@@ -275,7 +279,8 @@ class WholeBodyController {
       info_.u.noalias() += (*sample.K) * ds_;
     }
     computeLegDynamics(q, v);
-    const bool accel_ff = settings_.swing_acceleration_feedforward && sample.contacts.numSwing() > 0;
+    const bool accel_ff =
+        settings_.swing_acceleration_feedforward && sample.contacts.numSwing() > 0;
     if (accel_ff) {
       plannedJointAcceleration(policy, sample.interval);
       crba(model_, data_, q);
@@ -378,7 +383,8 @@ class WholeBodyController {
     for (int leg = 0; leg < kNumLegs; ++leg) {
       const int j0 = kJointsPerLeg * leg;
       const Eigen::Vector3d q_ref =
-          q_hold_.segment<3>(j0) + safe_alpha_ * (q_default_.segment<3>(j0) - q_hold_.segment<3>(j0));
+          q_hold_.segment<3>(j0) +
+          safe_alpha_ * (q_default_.segment<3>(j0) - q_hold_.segment<3>(j0));
       Eigen::Vector3d tau_leg = b_j_.segment<3>(j0) +
                                 g.kp.cwiseProduct(q_ref - q.segment<3>(6 + j0)) -
                                 g.kd.cwiseProduct(v.segment<3>(6 + j0));
