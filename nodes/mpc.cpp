@@ -121,7 +121,9 @@ class MpcNode {
     sorted_ms_.assign(1000, 0.0);
     gait_ = settings.initial_gait;
 
-    policy_pub_ = nh.advertise<MpcPolicy>("mpc_policy", 10);
+    // Latched: a wbc that connects after a policy went out (start-up race) still gets it; in
+    // lockstep nothing else would follow, since the simulator waits for that policy.
+    policy_pub_ = nh.advertise<MpcPolicy>("mpc_policy", 10, true);
     diag_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
     path_pub_ = nh.advertise<nav_msgs::Path>("mpc_base_path", 1);
     marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("mpc_markers", 1);

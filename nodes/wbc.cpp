@@ -162,13 +162,16 @@ class WbcNode {
         first_tick_known_ = true;
       }
       const bool mpc_alive = policy_sub_.getNumPublishers() > 0;
-      const bool have_needed = received_first_ && last_policy_tick_ >= requiredTick(step);
-      if (!have_needed && (mpc_alive || !mpc_seen_)) {
+      const long required = requiredTick(step);
+      const bool have_needed = received_first_ && last_policy_tick_ >= required;
+      if (!have_needed && (mpc_alive || !mpc_seen_) && required != gave_up_tick_) {
         const double waited = (ros::WallTime::now() - pending_since_).toSec();
         const double limit = received_first_ ? policy_wait_timeout_ : first_policy_timeout_;
         if (waited < limit) return;  // wait for the MPC (the simulator waits for us)
-        ROS_WARN_THROTTLE(1.0, "wbc: no policy for tick %.3f s after %.1f s wall: going on",
-                          requiredTick(step) * kDt, waited);
+        // Give up on this tick only: the states until the next tick go on without waiting.
+        gave_up_tick_ = required;
+        ROS_WARN("wbc: no policy for the tick at %.3f s after %.1f s wall: going on without it",
+                 required * kDt, waited);
       }
       // Activate the newest queued policy whose release has come.
       while (queue_size_ > 0 && queue_[static_cast<std::size_t>(queue_head_)].release_step <= step) {
@@ -259,6 +262,7 @@ class WbcNode {
   bool received_first_ = false;
   bool mpc_seen_ = false;
   long last_policy_tick_ = -1;
+  long gave_up_tick_ = -1;
   long first_tick_ = 0;
   bool first_tick_known_ = false;
 

@@ -70,6 +70,16 @@ class Recorder {
     path_ = std::make_unique<Latest<nav_msgs::Path>>(nh, "mpc_base_path");
   }
 
+  // Unsubscribes first: the spinner threads must not run a callback on destroyed members.
+  ~Recorder() {
+    diag_sub_.shutdown();
+    state_.reset();
+    markers_.reset();
+    path_.reset();
+  }
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
   void onState(const RobotState& s) {
     // Called under Latest's lock; our own data under mutex_.
     std::lock_guard<std::mutex> lock(mutex_);
