@@ -22,7 +22,7 @@
 ///
 /// Parameters (private): scene (MJCF, default urdf/scene.xml of the package), robot_yaml
 /// (standing posture, default config/anymal_c/robot.yaml), pacing (realtime), torque_timeout
-/// (0.01 s), damping (5 N m s/rad), publish_rate (100 Hz), floor_friction (0.8), sensor_noise
+/// (0.02 s), damping (5 N m s/rad), publish_rate (100 Hz), floor_friction (0.8), sensor_noise
 /// (false), noise_seed (1), actuation_delay_steps (0), x, y, yaw (initial pose; 0).
 
 #include <ros/callback_queue.h>
@@ -70,7 +70,8 @@ class MujocoSimNode {
       throw std::invalid_argument("~pacing is '" + pacing + "', expected realtime or lockstep");
     }
     lockstep_ = pacing == "lockstep";
-    torque_timeout_ = pnh.param("torque_timeout", 0.01);
+    // 20 ms: two MPC periods of slack for a wbc that is briefly starved on a loaded machine.
+    torque_timeout_ = pnh.param("torque_timeout", 0.02);
     damping_ = pnh.param("damping", 5.0);
     const double publish_rate = pnh.param("publish_rate", 100.0);
     republish_period_ = pnh.param("lockstep_republish_period", 0.1);
@@ -318,7 +319,7 @@ class MujocoSimNode {
   Eigen::VectorXd q_stand_;
   std::vector<std::string> joint_names_;
   bool lockstep_ = false;
-  double torque_timeout_ = 0.01;
+  double torque_timeout_ = 0.02;
   double damping_ = 5.0;
   double republish_period_ = 0.1;
   double x0_ = 0.0, y0_ = 0.0, yaw0_ = 0.0;
