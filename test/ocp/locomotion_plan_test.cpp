@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include "legged_nmpc/ocp/locomotion_plan.h"
 #include "legged_nmpc/ocp/locomotion_problem.h"
@@ -41,91 +42,151 @@ class LocomotionPlanTest : public ::testing::TestWithParam<CentroidalModelKind> 
   }
 };
 
-TEST_P(LocomotionPlanTest, StanceFromTheIdealGuess) {
+// Shared solves (each test checks one bar of the issue, so a failing bar does not hide the
+// others). Solved once per model kind.
+struct Solves {
+  std::unique_ptr<LocomotionProblem> stance;
+  SqpResult ideal, zero, ones;
+  std::unique_ptr<LocomotionProblem> trot;
+  SqpResult trot_plan, warm;
+  PlanSummary ideal_summary, trot_summary;
+};
+
+const Solves& solves(CentroidalModelKind kind) {
+  static std::unique_ptr<Solves> cache[2];
+  const int index = kind == CentroidalModelKind::kSingleRigidBody ? 0 : 1;
+  if (cache[index]) return *cache[index];
   const AnymalSetup& a = AnymalSetup::get();
-  LocomotionProblem problem(a.model, a.legs, task());
-  const StateVector x0 = problem.standingState();
-  problem.setup(0.0, x0, ModeSchedule(), VelocityCommand{});
+  TaskSettings task = a.task;
+  task.centroidal_model = kind;
+  auto out = std::make_unique<Solves>();
+  const char* name = index == 0 ? "srbd" : "full";
+  SqpSettings settings;
+  settings.num_threads = 1;
+
+  out->stance = std::make_unique<LocomotionProblem>(a.model, a.legs, task);
+  LocomotionProblem& stance = *out->stance;
+  const StateVector x0 = stance.standingState();
+  stance.setup(0.0, x0, ModeSchedule(), VelocityCommand{});
+  const int n = stance.horizon();
   std::vector<Eigen::VectorXd> xg, ug;
-  problem.idealGuess(x0, &xg, &ug);
-  SqpSolver solver(problem, sqp());
-  const SqpResult& r = solver.solve(x0, xg, ug);
-  const PlanSummary s = summarizePlan(problem, r);
+  stance.idealGuess(x0, &xg, &ug);
+  settings.max_iterations = 10;
+  {
+    SqpSolver solver(stance, settings);
+    out->ideal = solver.solve(x0, xg, ug);
+  }
+  out->ideal_summary = summarizePlan(stance, out->ideal);
+  const PlanSummary& s = out->ideal_summary;
   std::printf("[%s] stance ideal guess: %s after %d iterations, theta %.3g, normal forces "
               "%.4f..%.4f N (mg/4 = %.4f), max tangential %.3g N, max |v_j| %.3g rad/s\n",
-              kind(), to_string(r.status).c_str(), r.iterations, r.constraint_violation,
-              s.min_normal_force, s.max_normal_force, problem.mass() * 9.81 / 4,
-              s.max_tangential_force, s.max_joint_velocity);
-  EXPECT_EQ(r.status, SqpStatus::kConverged);
-  EXPECT_LE(r.iterations, 2);
-  const double quarter = problem.mass() * 9.81 / 4.0;
-  EXPECT_NEAR(s.min_normal_force, quarter, 0.01 * quarter);
-  EXPECT_NEAR(s.max_normal_force, quarter, 0.01 * quarter);
-  EXPECT_LT(s.max_tangential_force, 1.0);
-  EXPECT_LT(s.max_joint_velocity, 1e-3);
-  EXPECT_LT(r.constraint_violation, 1e-6);
-}
+              name, to_string(out->ideal.status).c_str(), out->ideal.iterations,
+              out->ideal.constraint_violation, s.min_normal_force, s.max_normal_force,
+              stance.mass() * 9.81 / 4, s.max_tangential_force, s.max_joint_velocity);
+  settings.max_iterations = 50;
+  {
+    SqpSolver solver(stance, settings);
+    std::vector<Eigen::VectorXd> xz(n + 1, Eigen::VectorXd::Zero(24));
+    std::vector<Eigen::VectorXd> uz(n, Eigen::VectorXd::Zero(24));
+    out->zero = solver.solve(x0, xz, uz);
+    std::vector<Eigen::VectorXd> xo(n + 1, Eigen::VectorXd::Ones(24));
+    std::vector<Eigen::VectorXd> uo(n, Eigen::VectorXd::Ones(24));
+    out->ones = solver.solve(x0, xo, uo);
+  }
+  std::printf("[%s] stance zero guess: %s after %d iterations, theta %.3g\n", name,
+              to_string(out->zero.status).c_str(), out->zero.iterations,
+              out->zero.constraint_violation);
+  std::printf("[%s] stance all-ones guess: %s after %d iterations, theta %.3g\n", name,
+              to_string(out->ones.status).c_str(), out->ones.iterations,
+              out->ones.constraint_violation);
 
-TEST_P(LocomotionPlanTest, StanceFromZeroAndAllOnesGuesses) {
-  const AnymalSetup& a = AnymalSetup::get();
-  LocomotionProblem problem(a.model, a.legs, task());
-  const StateVector x0 = problem.standingState();
-  problem.setup(0.0, x0, ModeSchedule(), VelocityCommand{});
-  SqpSolver solver(problem, sqp(50));
-  const int n = problem.horizon();
-  std::vector<Eigen::VectorXd> xg(n + 1, Eigen::VectorXd::Zero(24)), ug(n, Eigen::VectorXd::Zero(24));
-  const SqpResult& zero = solver.solve(x0, xg, ug);
-  std::printf("[%s] stance zero guess: %s after %d iterations, theta %.3g\n", kind(),
-              to_string(zero.status).c_str(), zero.iterations, zero.constraint_violation);
-  EXPECT_EQ(zero.status, SqpStatus::kConverged);
-  EXPECT_TRUE(allFinite(zero));
-  std::fill(xg.begin(), xg.end(), Eigen::VectorXd::Ones(24));
-  std::fill(ug.begin(), ug.end(), Eigen::VectorXd::Ones(24));
-  const SqpResult& ones = solver.solve(x0, xg, ug);
-  std::printf("[%s] stance all-ones guess: %s after %d iterations, theta %.3g\n", kind(),
-              to_string(ones.status).c_str(), ones.iterations, ones.constraint_violation);
-  EXPECT_TRUE(ones.status == SqpStatus::kConverged || ones.status == SqpStatus::kLineSearchFailed)
-      << to_string(ones.status);
-  EXPECT_TRUE(allFinite(ones));
-}
-
-TEST_P(LocomotionPlanTest, TrotForwardFromStanding) {
-  const AnymalSetup& a = AnymalSetup::get();
-  LocomotionProblem problem(a.model, a.legs, task());
-  const StateVector x0 = problem.standingState();
+  out->trot = std::make_unique<LocomotionProblem>(a.model, a.legs, task);
+  LocomotionProblem& trot = *out->trot;
   const GaitSchedule gaits(a.gaits, "trot", 0.0);
   const VelocityCommand command{0.5, 0.0, 0.0};
-  problem.setup(0.0, x0, gaits.modeSchedule(0.0, 1.0), command);
-  std::vector<Eigen::VectorXd> xg, ug;
-  problem.standingGaitGuess(x0, &xg, &ug);
-  SqpSolver solver(problem, sqp(10));
-  const SqpResult& r = solver.solve(x0, xg, ug);
-  const PlanSummary s = summarizePlan(problem, r);
+  trot.setup(0.0, x0, gaits.modeSchedule(0.0, 1.0), command);
+  trot.standingGaitGuess(x0, &xg, &ug);
+  settings.max_iterations = 10;
+  SqpSolver solver(trot, settings);
+  out->trot_plan = solver.solve(x0, xg, ug);
+  out->trot_summary = summarizePlan(trot, out->trot_plan);
+  const PlanSummary& t = out->trot_summary;
   std::printf("[%s] trot 0.5 m/s: %s after %d iterations, theta %.3g, max stance foot speed "
               "%.3g m/s, max swing force %.3g N, min friction margin %.3f N, final v_com x "
-              "%.4f m/s, apex error %.4f m\n",
-              kind(), to_string(r.status).c_str(), r.iterations, r.constraint_violation,
-              s.max_stance_foot_speed, s.max_swing_force, s.min_friction_margin,
-              s.final_com_velocity.x(), s.max_apex_error);
-  EXPECT_EQ(r.status, SqpStatus::kConverged);
-  EXPECT_LE(s.max_stance_foot_speed, 1e-6);
-  EXPECT_EQ(s.max_swing_force, 0.0);
-  EXPECT_GE(s.min_friction_margin, 0.0);
-  EXPECT_NEAR(s.final_com_velocity.x(), 0.5, 0.05);
-  EXPECT_GT(s.num_apexes, 0);
-  EXPECT_LE(s.max_apex_error, 0.01);
+              "%.4f m/s, apex error %.4f m over %d swings\n",
+              name, to_string(out->trot_plan.status).c_str(), out->trot_plan.iterations,
+              out->trot_plan.constraint_violation, t.max_stance_foot_speed, t.max_swing_force,
+              t.min_friction_margin, t.final_com_velocity.x(), t.max_apex_error, t.num_apexes);
+  // Warm start: shift the converged plan by one node and re-solve (the trot summary above
+  // belongs to the unshifted problem; `trot` is set up for the shifted horizon afterwards).
+  const double t1 = trot.nodeTime(1);
+  const Eigen::VectorXd x1 = out->trot_plan.x[1];
+  trot.setup(t1, x1, gaits.modeSchedule(t1, t1 + 1.0), command);
+  shiftGuess(trot, out->trot_plan, &xg, &ug);
+  out->warm = solver.solve(x1, xg, ug);
+  std::printf("[%s] warm start after a shift of %.4f s: %s after %d iterations\n", name, t1,
+              to_string(out->warm.status).c_str(), out->warm.iterations);
+  cache[index] = std::move(out);
+  return *cache[index];
+}
 
-  // Warm start: shift the converged plan by one node and re-solve.
-  const double t1 = problem.nodeTime(1);
-  const Eigen::VectorXd x1 = r.x[1];
-  const SqpResult previous = r;
-  problem.setup(t1, x1, gaits.modeSchedule(t1, t1 + 1.0), command);
-  shiftGuess(problem, previous, &xg, &ug);
-  const SqpResult& warm = solver.solve(x1, xg, ug);
-  std::printf("[%s] warm start after a shift of %.4f s: %s after %d iterations\n", kind(), t1,
-              to_string(warm.status).c_str(), warm.iterations);
-  EXPECT_EQ(warm.status, SqpStatus::kConverged);
-  EXPECT_LE(warm.iterations, 2);
+TEST_P(LocomotionPlanTest, StanceIdealGuessConvergesInTwoIterations) {
+  const Solves& s = solves(GetParam());
+  EXPECT_EQ(s.ideal.status, SqpStatus::kConverged);
+  EXPECT_LE(s.ideal.iterations, 2);
+  EXPECT_LT(s.ideal.constraint_violation, 1e-6);
+  EXPECT_TRUE(allFinite(s.ideal));
+}
+
+TEST_P(LocomotionPlanTest, StanceIdealGuessForcesAreQuarterWeight) {
+  const Solves& s = solves(GetParam());
+  const double quarter = s.stance->mass() * 9.81 / 4.0;
+  EXPECT_NEAR(s.ideal_summary.min_normal_force, quarter, 0.01 * quarter);
+  EXPECT_NEAR(s.ideal_summary.max_normal_force, quarter, 0.01 * quarter);
+  EXPECT_LT(s.ideal_summary.max_tangential_force, 1.0);
+}
+
+TEST_P(LocomotionPlanTest, StanceIdealGuessJointsStayStill) {
+  const Solves& s = solves(GetParam());
+  EXPECT_LT(s.ideal_summary.max_joint_velocity, 1e-3);
+  EXPECT_LE(s.ideal_summary.max_stance_foot_speed, 1e-6);
+}
+
+TEST_P(LocomotionPlanTest, StanceZeroGuessConverges) {
+  const Solves& s = solves(GetParam());
+  EXPECT_EQ(s.zero.status, SqpStatus::kConverged);
+  EXPECT_TRUE(allFinite(s.zero));
+}
+
+TEST_P(LocomotionPlanTest, StanceAllOnesGuessConvergesOrFailsTheLineSearch) {
+  const Solves& s = solves(GetParam());
+  EXPECT_TRUE(s.ones.status == SqpStatus::kConverged ||
+              s.ones.status == SqpStatus::kLineSearchFailed)
+      << to_string(s.ones.status);
+  EXPECT_TRUE(allFinite(s.ones));
+}
+
+TEST_P(LocomotionPlanTest, TrotPlanConvergesAndMeetsTheConstraints) {
+  const Solves& s = solves(GetParam());
+  const PlanSummary& t = s.trot_summary;
+  EXPECT_EQ(s.trot_plan.status, SqpStatus::kConverged);
+  EXPECT_LE(s.trot_plan.iterations, 10);
+  EXPECT_LE(t.max_stance_foot_speed, 1e-6);
+  EXPECT_GE(t.min_friction_margin, 0.0);
+  EXPECT_NEAR(t.final_com_velocity.x(), 0.5, 0.05);
+  EXPECT_EQ(t.num_apexes, 4);  // RF, LH (0-0.35 s) and LF, RH (0.35-0.70 s)
+  EXPECT_LE(t.max_apex_error, 0.01);
+  EXPECT_TRUE(allFinite(s.trot_plan));
+}
+
+TEST_P(LocomotionPlanTest, TrotPlanSwingForcesAreExactlyZero) {
+  EXPECT_EQ(solves(GetParam()).trot_summary.max_swing_force, 0.0);
+}
+
+TEST_P(LocomotionPlanTest, TrotWarmStartTakesAtMostTwoIterations) {
+  const Solves& s = solves(GetParam());
+  EXPECT_EQ(s.warm.status, SqpStatus::kConverged);
+  EXPECT_LE(s.warm.iterations, 2);
 }
 
 INSTANTIATE_TEST_SUITE_P(Kinds, LocomotionPlanTest,
