@@ -32,6 +32,7 @@ WbcSettings forceOnlySettings() {
   s.stance = JointPdGains{};
   s.leg_dynamics_feedforward = false;
   s.swing_acceleration_feedforward = false;
+  s.use_feedback_gains = false;
   s.transition_time = 0.0;
   s.max_policy_age = std::numeric_limits<double>::infinity();  // hand-made 1 s policies
   return s;
