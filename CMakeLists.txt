@@ -70,7 +70,7 @@ if(LEGGED_NMPC_WITH_ROS)
     LIBRARIES legged_nmpc_core
     CATKIN_DEPENDS ${LEGGED_NMPC_CATKIN_COMPONENTS} message_runtime
     DEPENDS EIGEN3)
-  # Generated message headers (legged_nmpc/Policy.h, ...) live in the devel space.
+  # Generated message headers (legged_nmpc/MpcPolicy.h, ...) live in the devel space.
   set(LEGGED_NMPC_ROS_INCLUDE_DIRS ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION}
     ${catkin_INCLUDE_DIRS})
 endif()
