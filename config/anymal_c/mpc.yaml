@@ -4,7 +4,8 @@ rate_hz: 100                 # MPC updates per second
 sqp_iterations: 1            # per update: 1 = real-time iteration
 initial_sqp_iterations: 10   # first update (standing guess): converge before the first use
 num_threads: 1               # SQP per-node threads (results do not depend on it)
-dynamics: srbd               # srbd | full (centroidal model of the OCP)
+dynamics: full               # srbd | full; full keeps the swing legs' momentum (with srbd the
+                             # 0.5 m/s trot pitched nose-down and walked 14 % too fast)
 feedback_gains: true         # put the Riccati gains K into the policy
 latency_mode: fixed          # fixed | measured (closed loop: when a policy becomes available)
 latency_ms: 10.0             # fixed latency: the state at t is acted on from t + 10 ms

@@ -14,7 +14,7 @@ rate_hz: 100
 sqp_iterations: 1
 initial_sqp_iterations: 10
 num_threads: 1
-dynamics: srbd
+dynamics: full
 feedback_gains: true
 latency_mode: fixed
 latency_ms: 10.0
@@ -44,7 +44,7 @@ TEST(MpcSettingsTest, TheShippedFileLoadsWithTheDocumentedDefaults) {
   EXPECT_EQ(s.rate_hz, d.rate_hz);
   EXPECT_EQ(s.sqp_iterations, 1);
   EXPECT_EQ(s.num_threads, d.num_threads);
-  EXPECT_EQ(s.dynamics, CentroidalModelKind::kSingleRigidBody);
+  EXPECT_EQ(s.dynamics, d.dynamics);
   EXPECT_EQ(s.latency_mode, LatencyMode::kFixed);
   EXPECT_EQ(s.latency_ms, d.latency_ms);
   EXPECT_EQ(s.initial_gait, "stance");
@@ -52,8 +52,8 @@ TEST(MpcSettingsTest, TheShippedFileLoadsWithTheDocumentedDefaults) {
 
 TEST(MpcSettingsTest, ParsesEveryKey) {
   const MpcSettings s = loadMpcSettings(ConfigNode::loadString(
-      replaced("dynamics", "dynamics: full") + "", "mpc.yaml"));
-  EXPECT_EQ(s.dynamics, CentroidalModelKind::kFullCentroidal);
+      replaced("dynamics", "dynamics: srbd"), "mpc.yaml"));
+  EXPECT_EQ(s.dynamics, CentroidalModelKind::kSingleRigidBody);
   const MpcSettings m = loadMpcSettings(
       ConfigNode::loadString(replaced("latency_mode", "latency_mode: measured"), "mpc.yaml"));
   EXPECT_EQ(m.latency_mode, LatencyMode::kMeasured);

@@ -38,8 +38,11 @@ struct MpcSettings {
   int initial_sqp_iterations = 10;
   /// Threads of the SQP's per-node work (1 = the calling thread only; results identical).
   int num_threads = 1;
-  /// Centroidal model of the OCP (overrides TaskSettings::centroidal_model).
-  CentroidalModelKind dynamics = CentroidalModelKind::kSingleRigidBody;
+  /// Centroidal model of the OCP (overrides TaskSettings::centroidal_model). Full, because in
+  /// the closed loop the single rigid body misses the swing legs' momentum: trotting at
+  /// 0.5 m/s it pitched 0.03 rad nose-down on average and walked 14 % too fast; the full model
+  /// tracks within 6 % and costs about 10 % more CPU per update.
+  CentroidalModelKind dynamics = CentroidalModelKind::kFullCentroidal;
   /// Return the Riccati feedback gains in the policy (the WBC uses them only when its
   /// use_feedback_gains is on).
   bool feedback_gains = true;
