@@ -11,8 +11,9 @@ fi
 scenario="$(realpath "$1")"
 out="$(realpath -m "$2")"
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
-binary="$REPO_ROOT/install/bin/legged_nmpc_run"
-if [ ! -x "$binary" ] || [ -n "$(find "$REPO_ROOT/include" "$REPO_ROOT/src" "$REPO_ROOT/config" \
+# colcon installs merged (install/bin) or isolated (install/legged_nmpc/bin); accept either.
+binary="$(find "$REPO_ROOT/install" -path '*/bin/legged_nmpc_run' -type f 2>/dev/null | head -n 1 || true)"
+if [ -z "$binary" ] || [ -n "$(find "$REPO_ROOT/include" "$REPO_ROOT/src" "$REPO_ROOT/config" \
     "$REPO_ROOT/urdf" -newer "$binary" -print -quit)" ]; then
   ensure_packages "${LEGGED_NMPC_PACKAGES[@]}"
   colcon_build
