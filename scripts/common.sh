@@ -61,7 +61,6 @@ colcon_build() {
   MAKEFLAGS="-j${jobs}" colcon build \
     --base-paths "$REPO_ROOT" \
     --executor sequential \
-    --event-handlers console_cohesion+ \
     "$@" \
     --cmake-args -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3
 }
