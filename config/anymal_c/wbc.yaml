@@ -9,7 +9,7 @@ swing:
 stance:
   kp: [40.0, 40.0, 40.0]
   kd: [2.0, 2.0, 2.0]
-use_feedback_gains: true       # u = u* + K (s_meas − s*) with the MPC's Riccati gains
+use_feedback_gains: false      # u = u* + K (s_meas − s*) with the MPC's gains (see header)
 policy_validity: 0.05          # s the policy may be used before t_0 / after t_N
 max_policy_age: 0.25           # s after t_0 at which the policy is stale
 transition_time: 0.01          # s, stance-weight ramp at contact changes (0 = switch at once)

@@ -237,6 +237,34 @@ TEST(WholeBodyController, FeedbackGainsAddAPdOnBaseHeightThroughTheForces) {
   EXPECT_NEAR((closed_loop.info().u - u).norm(), 4.0 * df_z / 2.0, 1e-9);  // sqrt(4 df²) = 2 df
 }
 
+TEST(WholeBodyController, FeedbackNeverAsksTheGroundToPull) {
+  const RobotModel& model = anymalRobotModel();
+  WbcSettings s = forceOnlySettings();
+  s.use_feedback_gains = true;
+  WholeBodyController wbc(model, anymalLegFrames(), s);
+  const Eigen::VectorXd q_plan = standingConfiguration();
+  const InputVector u = standingInput(model.totalMass(), ContactFlags::stance());
+  Policy policy = constantPolicy(standingState(q_plan.head<3>(), q_plan.tail<12>()), u,
+                                 ContactFlags::stance(), 0.0, 1.0);
+  for (FeedbackGain& K : policy.gains) {
+    K.setZero();
+    for (int leg = 0; leg < 4; ++leg) {
+      K(input_index::contactForce(leg) + 2, state_index::kBasePosition + 2) = -2000.0 / 4.0;
+      K(input_index::contactForce(leg), state_index::kBasePosition + 2) = 100.0;  // some f_x
+    }
+  }
+  Eigen::VectorXd q = q_plan, v = Eigen::VectorXd::Zero(18);
+  q(2) += 0.05;  // 5 cm high: f_z = 127.9 − 25 > 0, kept
+  JointTorques tau;
+  ASSERT_EQ(wbc.compute(policy, 0.5, q, v, &tau), WbcStatus::kOk);
+  EXPECT_NEAR(wbc.info().u(2), u(2) - 25.0, 1e-9);
+  EXPECT_NEAR(wbc.info().u(0), 5.0, 1e-9);
+  q(2) = q_plan(2) + 0.3;  // 30 cm high: f_z = 127.9 − 150 < 0, the whole force is dropped
+  ASSERT_EQ(wbc.compute(policy, 0.5, q, v, &tau), WbcStatus::kOk);
+  EXPECT_EQ(wbc.info().u.head<12>().cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_LT(tau.norm(), 1e-12);
+}
+
 TEST(WholeBodyController, FeedbackAngleErrorsTakeTheShortWayRound) {
   const RobotModel& model = anymalRobotModel();
   WbcSettings s = forceOnlySettings();

@@ -43,11 +43,13 @@ struct WbcSettings {
   /// the feet on the ground it acts as a soft spring-damper on the base pose (MuJoCo has no
   /// joint damping and eq. 11 alone leaves the closed chains undamped and the base unregulated).
   JointPdGains stance{Eigen::Vector3d(40.0, 40.0, 40.0), Eigen::Vector3d(2.0, 2.0, 2.0)};
-  /// u = u* + K (s_measured − s*) with the policy's gains (true), or u = u* (false). On by
-  /// default, as in the reference toolbox (useFeedbackPolicy): in the MuJoCo closed loop
-  /// (trot_forward, 0.5 m/s) it brought the mean speed from 0.571 to 0.535 m/s and the vx/vy
-  /// RMSE from 0.083/0.120 to 0.053/0.079 m/s, with the gains applied between MPC updates.
-  bool use_feedback_gains = true;
+  /// u = u* + K (s_measured − s*) with the policy's gains (true), or u = u* (false). Off by
+  /// default, for now: in the MuJoCo closed loop the gains help the trots (trot_forward mean vx
+  /// 0.571 -> 0.535 m/s for 0.5 commanded, vx/vy RMSE 0.083/0.120 -> 0.053/0.079 m/s;
+  /// trot_fast, trot_turn, trot_lateral, push_lateral also fine) but gait_tour falls in the
+  /// switch to pace at 17.6 s with them (a foot planned in swing stays loaded and the state
+  /// leaves the gains' linear range), and stands through every switch without them.
+  bool use_feedback_gains = false;
   /// The policy may be used this long before its first and after its last node (s, >= 0);
   /// beyond that it is stale and the safe mode takes over.
   double policy_validity = 0.05;

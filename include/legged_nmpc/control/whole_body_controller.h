@@ -36,7 +36,8 @@
 ///  4. Feedback gains (optional, settings.use_feedback_gains): u = u* + K (s_meas − s*) with the
 ///     measured centroidal state s_meas = [h/m from A(q) v, p_WB, θ_WB, q_j] (the OCP's state,
 ///     state_input_layout.h; angle errors wrapped to (−π, π]). Both the forces and the planned
-///     joint velocities then come from u.
+///     joint velocities then come from u. A corrected force with a negative normal component is
+///     set to zero (the ground cannot pull; the linear gains far from the plan would ask it to).
 ///  5. Contact mismatch. Late touchdown (planned stance, no measured contact): by default the
 ///     planned force is applied anyway; on a foot in the air −J_legᵀ f drives the foot down
 ///     onto the ground, which it reaches in a few ms, and then is the planned force. With
@@ -277,6 +278,13 @@ class WholeBodyController {
         e = std::remainder(e, 2.0 * M_PI);  // the same attitude, the short way round
       }
       info_.u.noalias() += (*sample.K) * ds_;
+      // The gains are a linearization: far from the plan they can ask the ground to pull. A
+      // contact force is unilateral, so a foot whose corrected normal force is negative gets
+      // none (the plan's own forces are non-negative through the OCP's barrier).
+      for (int leg = 0; leg < kNumLegs; ++leg) {
+        auto f = info_.u.segment<3>(input_index::contactForce(leg));
+        if (f.z() < 0.0) f.setZero();
+      }
     }
     computeLegDynamics(q, v);
     const bool accel_ff =
