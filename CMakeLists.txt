@@ -116,6 +116,16 @@ endif()
 # ---------------------------------------------------------------------------------------------
 # Command-line tools: src/apps/<name>.cpp -> legged_nmpc_<name>
 file(GLOB LEGGED_NMPC_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/apps/*.cpp)
+# legged_nmpc_record (scripts/record.sh) renders offscreen: it needs MuJoCo and a GLFW window
+# for the OpenGL context (libglfw3-dev); without them the other tools still build.
+find_package(glfw3 3.3 QUIET)
+if(LEGGED_NMPC_HAVE_SIM AND TARGET glfw)
+  set(LEGGED_NMPC_HAVE_RECORD ON)
+else()
+  set(LEGGED_NMPC_HAVE_RECORD OFF)
+  list(FILTER LEGGED_NMPC_APP_SOURCES EXCLUDE REGEX "/record\\.cpp$")
+  message(STATUS "legged_nmpc_record not built: it needs MuJoCo and GLFW (libglfw3-dev)")
+endif()
 set(LEGGED_NMPC_APPS)
 foreach(_src ${LEGGED_NMPC_APP_SOURCES})
   get_filename_component(_name ${_src} NAME_WE)
@@ -130,6 +140,9 @@ foreach(_src ${LEGGED_NMPC_APP_SOURCES})
     LEGGED_NMPC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   list(APPEND LEGGED_NMPC_APPS ${_target})
 endforeach()
+if(LEGGED_NMPC_HAVE_RECORD)
+  target_link_libraries(legged_nmpc_record PRIVATE glfw)
+endif()
 
 # ---------------------------------------------------------------------------------------------
 # ROS nodes: nodes/<name>.cpp -> <name> (rosrun legged_nmpc <name>)

@@ -16,7 +16,7 @@ LEGGED_NMPC_PACKAGES=(
   libtf2-ros-dev libtf2-eigen-dev ros-robot-state-publisher
   libgeometry-msgs-dev libsensor-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
   libstd-msgs-dev libdiagnostic-msgs-dev
-  colcon python3-colcon-ros python3-colcon-cmake
+  colcon python3-colcon-ros python3-colcon-cmake python3-colcon-bash
   python3-matplotlib
   xvfb xauth libglfw3-dev libgl1-mesa-dri ffmpeg
 )
@@ -67,8 +67,14 @@ colcon_build() {
 
 # source_install: puts the installed package on PATH / ROS_PACKAGE_PATH.
 source_install() {
-  # shellcheck disable=SC1091
   set +u
-  source "$REPO_ROOT/install/setup.bash"
+  if [ -f "$REPO_ROOT/install/setup.bash" ]; then
+    # shellcheck disable=SC1091
+    source "$REPO_ROOT/install/setup.bash"
+  else
+    # colcon writes setup.bash only with python3-colcon-bash; setup.sh works from bash too.
+    # shellcheck disable=SC1091
+    . "$REPO_ROOT/install/setup.sh"
+  fi
   set -u
 }

@@ -77,3 +77,26 @@ TEST(QpStatus, EveryStatusHasAName) {
 
 }  // namespace
 }  // namespace legged_nmpc
+
+namespace legged_nmpc {
+namespace {
+
+// The equality rows in use are the first nc of nc_max preallocated rows: a view that is not a
+// contiguous panel of the storage. Plain copies of it must read the right elements.
+TEST(LqStageViews, CopiesOfPartialConstraintBlocksReadTheRightElements) {
+  LqStage s(2, 2, 3, 4);
+  s.setNumConstraints(2);
+  s.C()(0, 1) = 3.0;
+  s.C()(1, 0) = -2.0;
+  s.D()(1, 2) = 5.0;
+  const Eigen::MatrixXd C = -s.C();
+  const Eigen::MatrixXd D = s.D();
+  ASSERT_EQ(C.rows(), 2);
+  EXPECT_EQ(C(0, 1), -3.0);
+  EXPECT_EQ(C(1, 0), 2.0);
+  EXPECT_EQ(D(1, 2), 5.0);
+  EXPECT_EQ(D.cwiseAbs().sum(), 5.0);
+}
+
+}  // namespace
+}  // namespace legged_nmpc

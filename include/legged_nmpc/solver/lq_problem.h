@@ -77,9 +77,9 @@ struct LqDimensions {
 /// into them, do not assign differently-sized matrices (solvers then report kInvalidDimensions).
 class LqStage {
  public:
-  using ConstraintBlock = Eigen::Block<Eigen::MatrixXd, Eigen::Dynamic, Eigen::Dynamic, true>;
+  using ConstraintBlock = Eigen::Block<Eigen::MatrixXd, Eigen::Dynamic, Eigen::Dynamic, false>;
   using ConstConstraintBlock =
-      Eigen::Block<const Eigen::MatrixXd, Eigen::Dynamic, Eigen::Dynamic, true>;
+      Eigen::Block<const Eigen::MatrixXd, Eigen::Dynamic, Eigen::Dynamic, false>;
   using ConstraintSegment = Eigen::VectorBlock<Eigen::VectorXd>;
   using ConstConstraintSegment = Eigen::VectorBlock<const Eigen::VectorXd>;
 
