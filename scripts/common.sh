@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Shared by scripts/*.sh: install what is missing from Debian's packages, build with colcon.
 # Source it; it defines REPO_ROOT, ensure_packages, colcon_build, source_install.
 
@@ -7,6 +8,7 @@ REPO_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 export PATH="/usr/bin:/bin:/usr/sbin:/sbin:${PATH}"
 
 # Everything the project needs to build and test, from Debian 12 (bookworm).
+# shellcheck disable=SC2034  # used by the scripts that source this file
 LEGGED_NMPC_PACKAGES=(
   build-essential cmake git pkg-config
   libeigen3-dev liburdfdom-dev libyaml-cpp-dev libsuitesparse-dev
@@ -55,7 +57,7 @@ ensure_packages() {
 # colcon_build [extra colcon args...]: builds the package from the repository root into
 # build/ install/ log/ (colcon's defaults).
 colcon_build() {
-  cd "$REPO_ROOT"
+  cd "$REPO_ROOT" || return
   local jobs
   jobs="$(nproc 2>/dev/null || echo 2)"
   MAKEFLAGS="-j${jobs}" colcon build \

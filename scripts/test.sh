@@ -6,6 +6,8 @@ source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 ensure_packages "${LEGGED_NMPC_PACKAGES[@]}"
 colcon_build
 cd "$REPO_ROOT"
+# rostests start their own master; its URI must resolve even where the hostname does not.
+export ROS_HOSTNAME="${ROS_HOSTNAME:-localhost}"
 jobs="$(nproc 2>/dev/null || echo 2)"
 status=0
 colcon test --base-paths "$REPO_ROOT" \

@@ -4,7 +4,7 @@
 
   Physical parameters (masses, centres of mass, inertias, joint placements, axes and limits,
   foot frames, collision primitives) come from ANYbotics' anymal_c_simple_description
-  (Copyright 2020 ANYbotics, BSD-3-Clause; see /work/shared/reference/anymal_c/LICENSE):
+  (Copyright 2020 ANYbotics, BSD-3-Clause; see urdf/LICENSE.anymal_c):
   every fixed link of that description (shells, battery, cameras, lidar, drives,
   hip_fixed/thigh_fixed/shank_fixed, FOOT inertia) is lumped into its movable parent.
   The numbers below are copied from the output of

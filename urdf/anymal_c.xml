@@ -2,7 +2,7 @@
   ANYmal C for MuJoCo 2.2 (legged_nmpc's own model; the twin of urdf/anymal_c.urdf).
 
   Physical parameters from ANYbotics' anymal_c_simple_description (Copyright 2020 ANYbotics,
-  BSD-3-Clause; see /work/shared/reference/anymal_c/LICENSE), lumped onto the 13 movable links
+  BSD-3-Clause; see urdf/LICENSE.anymal_c), lumped onto the 13 movable links
   by scripts/tools/lump_reference_urdf.py. Body poses, joint axes/ranges and inertials carry the
   same 17-digit numbers as the URDF, so MuJoCo's mass matrix equals the URDF's
   (test/robot/robot_files_test.cpp checks bodies, inertias and foot positions against the URDF).
