@@ -174,8 +174,6 @@ class ConstraintProjection {
     TVt.noalias() = T.triangularView<Eigen::Upper>() * V.transpose();
     ps.Qu.setIdentity();
     ps.Qu.noalias() -= V * TVt;
-    const auto Q1 = ps.Qu.leftCols(nc);
-    const auto Q2 = ps.Qu.rightCols(m);
 
     // [Khat khat] = -R^-T [C e].
     auto Khat = ps.Khat.topRows(nc);
