@@ -120,7 +120,7 @@ TEST(MujocoSim, MissingSceneNamesTheFile) {
 }
 
 TEST(MujocoSim, MalformedSceneReportsMujocosError) {
-  const std::string path = std::string(LEGGED_NMPC_BINARY_DIR) + "/malformed_scene_test.xml";
+  const std::string path = std::string(LEGGED_NMPC_BINARY_DIR) + "/malformed_scene_test.mjcf";
   {
     std::ofstream out(path);
     out << "<mujoco><worldbody><body name='b'><geom type='sphere' size='x'/></body>";
@@ -133,7 +133,7 @@ TEST(MujocoSim, MalformedSceneReportsMujocosError) {
 }
 
 TEST(MujocoSim, SceneWithoutTheRobotNamesTheMissingObject) {
-  const std::string path = std::string(LEGGED_NMPC_BINARY_DIR) + "/floor_only_scene_test.xml";
+  const std::string path = std::string(LEGGED_NMPC_BINARY_DIR) + "/floor_only_scene_test.mjcf";
   {
     std::ofstream out(path);
     out << "<mujoco><option timestep='0.001'/><worldbody>"
