@@ -183,6 +183,12 @@ class LocomotionProblem : public ShootingProblem {
     if (!ws.s.allFinite() || !ws.u.allFinite() || !x_next.allFinite()) return false;
     const double dt = grid_.duration(k);
     const ContactFlags contacts = contacts_[k];
+    // Foot constraints first: they linearize the dynamics at (s, u), which is also RK4's first
+    // stage, so the step below reuses CentroidalDynamics' cache instead of linearizing twice.
+    const int nc = numFootConstraints(contacts);
+    stage->setNumConstraints(nc);
+    FootConstraints::linearize(ws.dynamics, ws.s, ws.u, contacts, vz_ref_[k], stage->C(),
+                               stage->D(), stage->e(), &ws.v, &ws.dv_ds, &ws.dv_du);
     CentroidalRk4Adapter adapter{&ws.dynamics};
     ws.rk4.stepWithSensitivities(adapter, ws.s, ws.u, dt, &ws.s_pred, &ws.A, &ws.B);
     stage->A = ws.A;
@@ -200,10 +206,6 @@ class LocomotionProblem : public ShootingProblem {
     penalty += soft_.addInputQuadratic(dt, ws.u, contacts, stage->R, stage->r);
     value->cost = dt * (cost_.value(ws.s, s_ref_[k], ws.u, u_ref_[k]) + penalty);
 
-    const int nc = numFootConstraints(contacts);
-    stage->setNumConstraints(nc);
-    FootConstraints::linearize(ws.dynamics, ws.s, ws.u, contacts, vz_ref_[k], stage->C(),
-                               stage->D(), stage->e(), &ws.v, &ws.dv_ds, &ws.dv_du);
     value->dynamics_defect_sq = stage->b.squaredNorm();
     value->equality_sq = stage->e().squaredNorm();
     return std::isfinite(value->cost) && std::isfinite(value->dynamics_defect_sq) &&
