@@ -46,6 +46,10 @@ swing_trajectory:
   swing_height: 0.1
   swing_time_scale: 0.15
   touchdown_after_horizon: 0.2
+  # k_p (1/s) of the swing normal-velocity constraint v_z = v_ref + k_p (z_ref - z_foot): a
+  # swing foot off its height profile returns to it with time constant 1/k_p instead of
+  # landing early or late. 0 = the paper's eq. (8b) (and the reference toolbox's ANYmal default).
+  position_error_gain: 20.0
 
 # Velocity commands are clamped to these (heading frame).
 commands:

@@ -123,6 +123,8 @@ TEST_P(LocomotionProblemTest, DfdsRowsOutsideRangeAreZero) {
 // Every derivative of approximateStage against central finite differences.
 TEST_P(LocomotionProblemTest, StageDerivativesMatchFiniteDifferences) {
   const AnymalSetup& a = AnymalSetup::get();
+  // task.yaml's swing position error gain is on, so C includes its k_p ∂z_WF/∂s rows.
+  ASSERT_GT(task().swing.position_error_gain, 0.0);
   for (BarrierCurvature curvature : {BarrierCurvature::kExact, BarrierCurvature::kGaussNewton}) {
     LocomotionProblem problem(a.model, a.legs, task(curvature));
     problem.setup(0.2, problem.standingState(), trotSchedule(0.2, 1.0),
@@ -309,6 +311,64 @@ TEST_P(LocomotionProblemTest, SwingReferencesOnlyOnSwingLegs) {
   EXPECT_GT(max_vz, 0.1);
   // A swing that lifts off at a node starts with the lift-off velocity.
   EXPECT_NEAR(problem.swingVelocityReference(0)(1), 0.2, 1e-12);  // RF swings first in trot
+}
+
+// The swing rows use both references of the planner at the node time, the touchdown height is
+// the lowest stance foot at t0, and the residual of a swing foot that is off its profile is
+// e_zᵀ v − (v^REF + k_p (z^REF − z_WF)).
+TEST_P(LocomotionProblemTest, SwingPositionFeedbackAndMeasuredGround) {
+  const AnymalSetup& a = AnymalSetup::get();
+  TaskSettings settings = task();
+  settings.swing.position_error_gain = 20.0;
+  LocomotionProblem problem(a.model, a.legs, settings);
+  CentroidalDynamics dyn(a.model, a.legs, GetParam());
+  // Standing 4 mm above the nominal height with LF's knee bent a little: LF's foot is higher
+  // than RH's, the other stance foot of trot's first phase (LF_RH).
+  StateVector x = problem.standingState();
+  x(state_index::kBasePosition + 2) += 0.004;
+  x(state_index::jointPositions(0) + 2) -= 0.05;
+  constexpr int kLF = 0, kRF = 1, kRH = 3;
+  const double z_lf = dyn.footPosition(x, kLF).z(), z_rh = dyn.footPosition(x, kRH).z();
+  ASSERT_GT(z_lf, z_rh + 1e-3);
+  EXPECT_NEAR(z_rh, problem.nominalFootHeight() + 0.004, 1e-9);
+  // t0 = 0.1: RF has been in swing since 0 (it is planned from the ground, not its height).
+  const double t0 = 0.1;
+  problem.setup(t0, x, trotSchedule(0.0, 1.1), VelocityCommand{});
+  EXPECT_DOUBLE_EQ(problem.groundHeight(), z_rh);
+  const SwingPhase* rf = problem.swingPlanner().swingAt(kRF, t0);
+  ASSERT_NE(rf, nullptr);
+  EXPECT_DOUBLE_EQ(rf->liftoff_height, z_rh);
+  EXPECT_DOUBLE_EQ(rf->touchdown_height, z_rh);
+  // LF lifts off at 0.35 from where it stands and lands on the ground.
+  const SwingPhase* lf = problem.swingPlanner().swingAt(kLF, 0.5);
+  ASSERT_NE(lf, nullptr);
+  EXPECT_DOUBLE_EQ(lf->liftoff_height, z_lf);
+  EXPECT_DOUBLE_EQ(lf->touchdown_height, z_rh);
+  for (int k = 0; k < problem.horizon(); ++k) {
+    const double tk = problem.nodeTime(k);
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      if (problem.contactFlags(k).inContact(leg)) continue;
+      const SwingPhase* swing = problem.swingPlanner().swingAt(leg, problem.timeGrid().midpoint(k));
+      ASSERT_NE(swing, nullptr);
+      EXPECT_DOUBLE_EQ(problem.swingPositionReference(k)(leg), swing->height(tk));
+      EXPECT_DOUBLE_EQ(problem.swingVelocityReference(k)(leg), swing->velocity(tk));
+    }
+  }
+  // Node 0: RF is at the ground, its profile 0.1 s into the swing well above it.
+  const double z_ref = problem.swingPositionReference(0)(kRF);
+  const double z_rf = dyn.footPosition(x, kRF).z();
+  EXPECT_GT(z_ref - z_rf, 0.03);
+  std::vector<Eigen::VectorXd> xs, us;
+  problem.idealGuess(x, &xs, &us);
+  auto ws = problem.makeWorkspace();
+  LqStage stage(24, 24, 24, problem.maxEqualityConstraints());
+  StageEvaluation value;
+  ASSERT_TRUE(problem.approximateStage(0, xs[0], us[0], xs[1], *ws, &stage, &value));
+  const Eigen::VectorXd e = constraintE(stage);
+  ASSERT_EQ(e.size(), 14);
+  // Rows: LF 0..2, RF 3..5 (force) and 6 (normal velocity), LH 7..9 and 10, RH 11..13.
+  const double vz = dyn.footVelocity(xs[0], us[0], kRF).z();
+  EXPECT_NEAR(e(6), vz - (problem.swingVelocityReference(0)(kRF) + 20.0 * (z_ref - z_rf)), 1e-9);
 }
 
 INSTANTIATE_TEST_SUITE_P(Kinds, LocomotionProblemTest,

@@ -36,6 +36,7 @@ TEST(SwingTrajectoryPlanner, DefaultsAreTheReferenceValues) {
   EXPECT_EQ(s.swing_height, 0.1);
   EXPECT_EQ(s.swing_time_scale, 0.15);
   EXPECT_EQ(s.touchdown_after_horizon, 0.2);
+  EXPECT_EQ(s.position_error_gain, 0.0);  // the toolbox's ANYmal default: no position feedback
 }
 
 TEST(SwingTrajectoryPlanner, TrotSwingHitsItsBoundaryConditions) {
@@ -212,6 +213,7 @@ swing:
   swing_height: 0.12
   swing_time_scale: 0.2
   touchdown_after_horizon: 0.25
+  position_error_gain: 15.0
 )", "task.yaml");
   const SwingTrajectorySettings s = loadSwingTrajectorySettings(good.child("swing"));
   EXPECT_EQ(s.liftoff_velocity, 0.3);
@@ -219,6 +221,7 @@ swing:
   EXPECT_EQ(s.swing_height, 0.12);
   EXPECT_EQ(s.swing_time_scale, 0.2);
   EXPECT_EQ(s.touchdown_after_horizon, 0.25);
+  EXPECT_EQ(s.position_error_gain, 15.0);
 
   const auto error = [](const std::string& text) -> std::string {
     try {
@@ -230,22 +233,39 @@ swing:
   };
   std::string msg = error(
       "swing: {liftoff_velocity: 0.3, touchdown_velocity: -0.5, swing_height: 0.12, "
-      "swing_time_scale: 0.2}");
+      "swing_time_scale: 0.2, position_error_gain: 0.0}");
   EXPECT_NE(msg.find("task.yaml: key 'swing.touchdown_after_horizon': missing"), std::string::npos)
       << msg;
   msg = error(
       "swing: {liftoff_velocity: 0.3, touchdown_velocity: -0.5, swing_height: 0.12, "
-      "swing_time_scale: 0.2, touchdown_after_horizon: 0.2, apex: 1}");
+      "swing_time_scale: 0.2, touchdown_after_horizon: 0.2}");
+  EXPECT_NE(msg.find("task.yaml: key 'swing.position_error_gain': missing"), std::string::npos)
+      << msg;
+  msg = error(
+      "swing: {liftoff_velocity: 0.3, touchdown_velocity: -0.5, swing_height: 0.12, "
+      "swing_time_scale: 0.2, touchdown_after_horizon: 0.2, position_error_gain: -1.0}");
+  EXPECT_NE(msg.find("task.yaml: key 'swing.position_error_gain': must be a finite number >= 0"),
+            std::string::npos)
+      << msg;
+  msg = error(
+      "swing: {liftoff_velocity: 0.3, touchdown_velocity: -0.5, swing_height: 0.12, "
+      "swing_time_scale: 0.2, touchdown_after_horizon: 0.2, position_error_gain: .inf}");
+  EXPECT_NE(msg.find("task.yaml: key 'swing.position_error_gain'"), std::string::npos) << msg;
+  msg = error(
+      "swing: {liftoff_velocity: 0.3, touchdown_velocity: -0.5, swing_height: 0.12, "
+      "swing_time_scale: 0.2, touchdown_after_horizon: 0.2, position_error_gain: 0.0, apex: 1}");
   EXPECT_NE(msg.find("key 'swing.apex': unknown key"), std::string::npos) << msg;
   msg = error(
       "swing: {liftoff_velocity: 0.3, touchdown_velocity: -0.5, swing_height: 0.12, "
-      "swing_time_scale: 0.0, touchdown_after_horizon: 0.2}");
+      "swing_time_scale: 0.0, touchdown_after_horizon: 0.2, position_error_gain: 0.0}");
   EXPECT_NE(msg.find("key 'swing.swing_time_scale': must be > 0"), std::string::npos) << msg;
   msg = error(
       "swing: {liftoff_velocity: fast, touchdown_velocity: -0.5, swing_height: 0.12, "
-      "swing_time_scale: 0.1, touchdown_after_horizon: 0.2}");
+      "swing_time_scale: 0.1, touchdown_after_horizon: 0.2, position_error_gain: 0.0}");
   EXPECT_NE(msg.find("key 'swing.liftoff_velocity'"), std::string::npos) << msg;
   EXPECT_THROW(SwingTrajectoryPlanner(SwingTrajectorySettings{0.2, -0.4, 0.1, 0.0, 0.2}),
+               std::invalid_argument);
+  EXPECT_THROW(SwingTrajectoryPlanner(SwingTrajectorySettings{0.2, -0.4, 0.1, 0.15, 0.2, -2.0}),
                std::invalid_argument);
 }
 

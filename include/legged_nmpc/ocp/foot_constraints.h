@@ -4,15 +4,24 @@
 /// of that interval (flat ground, n̂ = e_z):
 ///   stance foot i:  v_WF_i(s, u) = 0                         (8a, 3 rows)
 ///   swing foot i:   f_i = 0                                  (8c, 3 rows)
-///                   e_zᵀ v_WF_i(s, u) − v^REF_i(t) = 0        (8b, 1 row)
+///                   e_zᵀ v_WF_i(s, u) − (v^REF_i(t) + k_p (z^REF_i(t) − e_zᵀ p_WF_i(s))) = 0
+///                                                            (8b with feedback, 1 row)
 /// Rows are stacked leg by leg (LF, RF, LH, RH), each leg's rows in the order above: a trot
 /// stage has 2·3 + 2·4 = 14 rows, a full stance 12, FLY 16 (kMaxFootConstraints).
 ///
+/// The position term of (8b). The paper's (8b) prescribes only the swing foot's normal
+/// velocity, so a foot that is off its height profile (a late lift-off, a stumble, a swing that
+/// the MPC replans from the measured state) stays off by the same amount until touchdown: the
+/// plan lands it early or late. The reference toolbox's NormalVelocityConstraint adds a
+/// proportional term, the velocity that brings the foot back to z^REF with time constant 1/k_p
+/// (its "positionErrorGain"; 0 in its ANYmal example, i.e. off). Because z_WF depends on the
+/// state, C gets the exact extra row k_p ∂z_WF/∂s; D is unchanged. k_p = 0 is the paper's (8b).
+///
 /// Linearization: C = ∂h/∂s, D = ∂h/∂u exactly, from CentroidalDynamics::footVelocityLinearization
-/// (analytic) for the velocity rows and the identity on the force for (8c). D has full row rank
-/// in u whenever the leg Jacobians are non-singular: the velocity rows of foot i contain
-/// R_WB J_BF,i on v_i (plus, for the full model, base-twist terms on all v_j), the force rows
-/// the identity on f_i.
+/// (analytic) for the velocity rows, footPositionJacobian for the position term, and the
+/// identity on the force for (8c). D has full row rank in u whenever the leg Jacobians are
+/// non-singular: the velocity rows of foot i contain R_WB J_BF,i on v_i (plus, for the full
+/// model, base-twist terms on all v_j), the force rows the identity on f_i.
 ///
 /// Nothing here allocates; the CentroidalDynamics instance is the caller's (one per thread).
 
@@ -32,16 +41,23 @@ constexpr int numFootConstraints(ContactFlags contacts) {
   return 3 * contacts.numStance() + 4 * contacts.numSwing();
 }
 
+/// The swing references of (8b) at one node, per leg in leg order (used for swing legs only).
+struct SwingConstraintReference {
+  Eigen::Vector4d z_velocity = Eigen::Vector4d::Zero();  ///< v^REF_i(t) (m/s)
+  Eigen::Vector4d z_position = Eigen::Vector4d::Zero();  ///< z^REF_i(t) (m, world z)
+};
+
 /// Evaluates and linearizes the foot constraints (file comment).
 class FootConstraints {
  public:
   using Residual = Eigen::Matrix<double, kMaxFootConstraints, 1>;
 
-  /// h(s, u) into @p h (first numFootConstraints(contacts) entries); @p z_velocity_ref holds
-  /// v^REF of each leg (used for swing legs only). Returns the number of rows.
+  /// h(s, u) into @p h (first numFootConstraints(contacts) entries) with the swing references
+  /// @p ref and the position error gain @p position_gain = k_p (1/s, ≥ 0; 0 = the paper's 8b).
+  /// Returns the number of rows.
   static int evaluate(CentroidalDynamics& dynamics, const StateVector& s, const InputVector& u,
-                      ContactFlags contacts, const Eigen::Vector4d& z_velocity_ref,
-                      Residual* h) {
+                      ContactFlags contacts, const SwingConstraintReference& ref,
+                      double position_gain, Residual* h) {
     int row = 0;
     for (int leg = 0; leg < kNumLegs; ++leg) {
       const Eigen::Vector3d v = dynamics.footVelocity(s, u, leg);
@@ -50,7 +66,11 @@ class FootConstraints {
         row += 3;
       } else {
         h->segment<3>(row) = u.segment<3>(input_index::contactForce(leg));
-        (*h)(row + 3) = v.z() - z_velocity_ref(leg);
+        (*h)(row + 3) = v.z() - ref.z_velocity(leg);
+        if (position_gain != 0.0) {
+          const double z = dynamics.footPosition(s, leg).z();
+          (*h)(row + 3) -= position_gain * (ref.z_position(leg) - z);
+        }
         row += 4;
       }
     }
@@ -59,11 +79,13 @@ class FootConstraints {
 
   /// h and its Jacobians: writes rows 0..n−1 of @p e (h), @p C (n×24, ∂h/∂s), @p D (n×24, ∂h/∂u)
   /// and returns n. The matrices must have at least n rows and 24 columns (not checked).
+  /// @p v_scratch, @p dv_ds, @p dv_du, @p dp_ds are the caller's scratch (no allocation here).
   template <typename MatC, typename MatD, typename VecE>
   static int linearize(CentroidalDynamics& dynamics, const StateVector& s, const InputVector& u,
-                       ContactFlags contacts, const Eigen::Vector4d& z_velocity_ref, MatC&& C,
-                       MatD&& D, VecE&& e, Eigen::Vector3d* v_scratch, Matrix3xState* dv_ds,
-                       Matrix3xInput* dv_du) {
+                       ContactFlags contacts, const SwingConstraintReference& ref,
+                       double position_gain, MatC&& C, MatD&& D, VecE&& e,
+                       Eigen::Vector3d* v_scratch, Matrix3xState* dv_ds, Matrix3xInput* dv_du,
+                       Matrix3xState* dp_ds) {
     int row = 0;
     for (int leg = 0; leg < kNumLegs; ++leg) {
       dynamics.footVelocityLinearization(s, u, leg, *v_scratch, *dv_ds, *dv_du);
@@ -78,9 +100,17 @@ class FootConstraints {
         C.template middleRows<3>(row).setZero();
         D.template middleRows<3>(row).setZero();
         D.template block<3, 3>(row, f).setIdentity();
-        e(row + 3) = v_scratch->z() - z_velocity_ref(leg);
+        e(row + 3) = v_scratch->z() - ref.z_velocity(leg);
         C.row(row + 3) = dv_ds->row(2);
         D.row(row + 3) = dv_du->row(2);
+        if (position_gain != 0.0) {
+          // −k_p (z^REF − z_WF(s)): + k_p z_WF in the residual, + k_p ∂z_WF/∂s in C. The
+          // position accessors use the dynamics' scratch, so its (s, u) cache stays valid.
+          const double z = dynamics.footPosition(s, leg).z();
+          e(row + 3) -= position_gain * (ref.z_position(leg) - z);
+          dynamics.footPositionJacobian(s, leg, *dp_ds);
+          C.row(row + 3) += position_gain * dp_ds->row(2);
+        }
         row += 4;
       }
     }

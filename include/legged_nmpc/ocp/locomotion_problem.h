@@ -15,7 +15,8 @@
 ///    The terminal cost Φ = ½ΔsᵀQΔs (eq. 7, same Q) is not weighted: it stands for the cost to
 ///    go beyond the horizon, and weighs as much as 1 s of running cost.
 ///  * Equalities (eq. 8): foot_constraints.h, from the contact flags of interval k, at node k
-///    with the swing z-velocity reference at t_k (of the swing containing the interval).
+///    with the swing z-velocity and z-position references at t_k (of the swing containing the
+///    interval) and the position error gain k_p of settings.swing.position_error_gain.
 ///  * Barriers (eq. 16, 17): soft_constraints.h, weighted by Δt_k like the running cost. The
 ///    terminal node has no barrier and no equality (eq. 7 only).
 ///
@@ -23,8 +24,10 @@
 /// ShootingProblem calls (allocation-free, thread-safe with one workspace per thread).
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -81,6 +84,7 @@ class LocomotionWorkspace : public ShootingWorkspace {
   FootConstraints::Residual h;
   Eigen::Vector3d v;
   Matrix3xState dv_ds;
+  Matrix3xState dp_ds;
   Matrix3xInput dv_du;
 };
 
@@ -105,7 +109,7 @@ class LocomotionProblem : public ShootingProblem {
     contacts_.assign(static_cast<std::size_t>(n), ContactFlags::stance());
     s_ref_.assign(static_cast<std::size_t>(n + 1), StateVector::Zero());
     u_ref_.assign(static_cast<std::size_t>(n), InputVector::Zero());
-    vz_ref_.assign(static_cast<std::size_t>(n), Eigen::Vector4d::Zero());
+    swing_ref_.assign(static_cast<std::size_t>(n), SwingConstraintReference{});
     switches_.reserve(256);
     default_joints_ = legs.default_joint_positions;
     nominal_base_height_ = legs.nominal_base_height;
@@ -122,8 +126,14 @@ class LocomotionProblem : public ShootingProblem {
   // ---------------------------------------------------------------- per MPC update
   /// Prepares the horizon [t0, t0 + T]: the time grid (nodes on the switches of @p modes), the
   /// contact flags per interval, the state/input references for @p command from @p x_now and
-  /// the swing references (lift-off from the current foot heights of stance feet; touchdown
-  /// and lift-off of feet already in swing at the nominal foot height on flat ground at z = 0).
+  /// the swing references: lift-off from the current foot heights of stance feet; touchdown,
+  /// and the lift-off of feet already in swing, at the ground height under the feet, which on
+  /// flat ground is the height of the LOWEST foot that is in stance at t0 (a stance foot can be
+  /// above the ground, not below it), or the nominal foot height when no foot is in stance.
+  /// Why measured and not nominal: with the position error gain the planned swing lands
+  /// exactly at that height, and the robot's feet do not rest at the model's nominal foot
+  /// height (the contact settles a few mm off it), so a nominal ground would make every swing
+  /// land early or late by the offset over the touchdown velocity.
   /// Allocation-free. Throws std::invalid_argument for a non-finite t0.
   void setup(double t0, const StateVector& x_now, const ModeSchedule& modes,
              const VelocityCommand& command) {
@@ -134,11 +144,19 @@ class LocomotionProblem : public ShootingProblem {
     references_.reset(t0, x_now, command, 0.0);
     std::array<double, kNumLegs> liftoff{};
     std::array<double, kNumLegs> ground{};
+    double z_ground = std::numeric_limits<double>::infinity();
     for (int leg = 0; leg < kNumLegs; ++leg) {
-      ground[leg] = nominal_foot_height_;
-      liftoff[leg] = modes.inContact(leg, t0) ? setup_dynamics_.footPosition(x_now, leg).z()
-                                              : nominal_foot_height_;
+      if (modes.inContact(leg, t0)) {
+        liftoff[leg] = setup_dynamics_.footPosition(x_now, leg).z();
+        z_ground = std::min(z_ground, liftoff[leg]);
+      }
     }
+    if (!std::isfinite(z_ground)) z_ground = nominal_foot_height_;
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      ground[leg] = z_ground;
+      if (!modes.inContact(leg, t0)) liftoff[leg] = z_ground;
+    }
+    ground_height_ = z_ground;
     swing_.update(modes, t0, t1, liftoff, ground);
     const int n = grid_.numIntervals();
     for (int k = 0; k < n; ++k) {
@@ -148,12 +166,18 @@ class LocomotionProblem : public ShootingProblem {
       contacts_[k] = c;
       references_.stateReference(tk, &s_ref_[k]);
       references_.inputReference(c, &u_ref_[k]);
+      SwingConstraintReference& ref = swing_ref_[k];
       for (int leg = 0; leg < kNumLegs; ++leg) {
         double vz = 0.0;
+        double z = swing_.zReference(leg, tk);
         if (c.inSwing(leg)) {
-          if (const SwingPhase* swing = swing_.swingAt(leg, tm)) vz = swing->velocity(tk);
+          if (const SwingPhase* swing = swing_.swingAt(leg, tm)) {
+            vz = swing->velocity(tk);
+            z = swing->height(tk);
+          }
         }
-        vz_ref_[k](leg) = vz;
+        ref.z_velocity(leg) = vz;
+        ref.z_position(leg) = z;
       }
     }
     references_.stateReference(grid_.time(n), &s_ref_[n]);
@@ -187,8 +211,9 @@ class LocomotionProblem : public ShootingProblem {
     // stage, so the step below reuses CentroidalDynamics' cache instead of linearizing twice.
     const int nc = numFootConstraints(contacts);
     stage->setNumConstraints(nc);
-    FootConstraints::linearize(ws.dynamics, ws.s, ws.u, contacts, vz_ref_[k], stage->C(),
-                               stage->D(), stage->e(), &ws.v, &ws.dv_ds, &ws.dv_du);
+    FootConstraints::linearize(ws.dynamics, ws.s, ws.u, contacts, swing_ref_[k],
+                               settings_.swing.position_error_gain, stage->C(), stage->D(),
+                               stage->e(), &ws.v, &ws.dv_ds, &ws.dv_du, &ws.dp_ds);
     CentroidalRk4Adapter adapter{&ws.dynamics};
     ws.rk4.stepWithSensitivities(adapter, ws.s, ws.u, dt, &ws.s_pred, &ws.A, &ws.B);
     stage->A = ws.A;
@@ -232,7 +257,8 @@ class LocomotionProblem : public ShootingProblem {
     value->dynamics_defect_sq = (ws.s_pred - ws.s_next).squaredNorm();
     value->cost = dt * (cost_.value(ws.s, s_ref_[k], ws.u, u_ref_[k]) +
                         soft_.stateValue(ws.s) + soft_.inputValue(ws.u, contacts));
-    const int nc = FootConstraints::evaluate(ws.dynamics, ws.s, ws.u, contacts, vz_ref_[k], &ws.h);
+    const int nc = FootConstraints::evaluate(ws.dynamics, ws.s, ws.u, contacts, swing_ref_[k],
+                                             settings_.swing.position_error_gain, &ws.h);
     value->equality_sq = ws.h.head(nc).squaredNorm();
     return std::isfinite(value->cost) && std::isfinite(value->dynamics_defect_sq) &&
            std::isfinite(value->equality_sq);
@@ -312,7 +338,17 @@ class LocomotionProblem : public ShootingProblem {
   const InputVector& inputReference(int k) const { return u_ref_[static_cast<std::size_t>(k)]; }
   /// Swing z-velocity references v^REF at node k for each leg (0 for stance legs) (4, m/s).
   const Eigen::Vector4d& swingVelocityReference(int k) const {
-    return vz_ref_[static_cast<std::size_t>(k)];
+    return swing_ref_[static_cast<std::size_t>(k)].z_velocity;
+  }
+  /// Swing z-position references z^REF at node k for each leg (4, m): the height profile of the
+  /// swing containing interval k for swing legs, the stance height for stance legs (there it
+  /// enters no constraint).
+  const Eigen::Vector4d& swingPositionReference(int k) const {
+    return swing_ref_[static_cast<std::size_t>(k)].z_position;
+  }
+  /// Both swing references of node k, as the foot constraints use them.
+  const SwingConstraintReference& swingConstraintReference(int k) const {
+    return swing_ref_[static_cast<std::size_t>(k)];
   }
   /// Swing z reference of @p leg at @p t (m): the spline in swing, the stance height otherwise.
   double swingHeightReference(int leg, double t) const { return swing_.zReference(leg, t); }
@@ -340,6 +376,9 @@ class LocomotionProblem : public ShootingProblem {
   double mass() const { return references_.mass(); }
   /// Foot height above flat ground at the standing posture (m).
   double nominalFootHeight() const { return nominal_foot_height_; }
+  /// The foot height at which the swings of the current horizon touch down (m, world z; see
+  /// setup()).
+  double groundHeight() const { return ground_height_; }
 
   /// The URDF joint limits of @p model in the layout of q_j / v_j.
   static JointLimits jointLimitsOf(const RobotModel& model) {
@@ -364,12 +403,13 @@ class LocomotionProblem : public ShootingProblem {
   Eigen::Matrix<double, kNumJoints, 1> default_joints_;
   double nominal_base_height_ = 0.0;
   double nominal_foot_height_ = 0.0;
+  double ground_height_ = 0.0;
   StateVector x_now_ = StateVector::Zero();
   std::vector<double> switches_;
   std::vector<ContactFlags> contacts_;
   std::vector<StateVector> s_ref_;
   std::vector<InputVector> u_ref_;
-  std::vector<Eigen::Vector4d> vz_ref_;
+  std::vector<SwingConstraintReference> swing_ref_;
 };
 
 }  // namespace legged_nmpc

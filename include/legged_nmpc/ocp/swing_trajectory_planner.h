@@ -33,6 +33,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -51,12 +52,19 @@ struct SwingTrajectorySettings {
   double swing_height = 0.1;             ///< apex above the lift-off height (m), before scaling
   double swing_time_scale = 0.15;        ///< swings shorter than this are scaled down (s), > 0
   double touchdown_after_horizon = 0.2;  ///< swing time past t1 for an unscheduled touchdown (s)
+  /// k_p of the swing normal-velocity constraint (1/s, ≥ 0): the planned foot velocity is
+  /// ż^REF + k_p (z^REF − z_WF), so a foot off its height profile returns to it with time
+  /// constant 1/k_p (foot_constraints.h). 0 = the paper's eq. (8b), and the reference
+  /// toolbox's ANYmal default ("positionErrorGain 0.0"); config/anymal_c/task.yaml sets the
+  /// value this project uses.
+  double position_error_gain = 0.0;
 };
 
 /// Reads SwingTrajectorySettings from @p node strictly: keys liftoff_velocity,
-/// touchdown_velocity, swing_height, swing_time_scale, touchdown_after_horizon, all required.
-/// Throws ConfigError naming the file and key (also for swing_time_scale ≤ 0,
-/// touchdown_after_horizon ≤ 0 or a negative swing_height).
+/// touchdown_velocity, swing_height, swing_time_scale, touchdown_after_horizon,
+/// position_error_gain, all required. Throws ConfigError naming the file and key (also for
+/// swing_time_scale ≤ 0, touchdown_after_horizon ≤ 0, a negative swing_height or a negative or
+/// non-finite position_error_gain).
 SwingTrajectorySettings loadSwingTrajectorySettings(const ConfigNode& node);
 
 /// One planned swing of one leg: two cubic Hermite segments joined at the apex.
@@ -112,8 +120,8 @@ class SwingTrajectoryPlanner {
   /// Swings per leg that update() can store without allocating.
   static constexpr int kReservedSwings = 32;
 
-  /// Throws std::invalid_argument for swing_time_scale ≤ 0, touchdown_after_horizon ≤ 0 or
-  /// swing_height < 0.
+  /// Throws std::invalid_argument for swing_time_scale ≤ 0, touchdown_after_horizon ≤ 0,
+  /// swing_height < 0 or a position_error_gain that is negative or not finite.
   explicit SwingTrajectoryPlanner(const SwingTrajectorySettings& settings = {})
       : settings_(settings) {
     if (!(settings_.swing_time_scale > 0.0)) {
@@ -124,6 +132,10 @@ class SwingTrajectoryPlanner {
     }
     if (!(settings_.swing_height >= 0.0)) {
       throw std::invalid_argument("SwingTrajectorySettings::swing_height must be >= 0");
+    }
+    if (!(settings_.position_error_gain >= 0.0) || !std::isfinite(settings_.position_error_gain)) {
+      throw std::invalid_argument(
+          "SwingTrajectorySettings::position_error_gain must be a finite number >= 0");
     }
     for (auto& swings : swings_) swings.reserve(kReservedSwings);
     stance_heights_.fill(0.0);
