@@ -84,6 +84,35 @@ TEST(ClosedLoopTest, PushLateral) {
   EXPECT_NEAR(m.sim_time, 12.0, 1e-6);
 }
 
+// trot_forward with the simulator's seeded sensor noise (noisy encoders and IMU reach the MPC
+// and the WBC): the same bars as trot_forward.
+TEST(ClosedLoopTest, TrotForwardWithSensorNoise) {
+  ASSERT_TRUE(configOf("trot_forward_noisy").sim.sensor_noise);
+  const RunMetrics m = run("trot_forward_noisy");
+  EXPECT_FALSE(m.fell) << m.fall_reason << " at " << m.fall_time;
+  EXPECT_NEAR(m.mean_velocity.x(), 0.5, 0.05);
+  EXPECT_LT(std::abs(m.mean_velocity.y()), 0.1);
+}
+
+// The noise reaches the controllers (a noisy run leaves the clean trajectory) and is seeded:
+// the same seed repeats the run bit for bit, another seed does not.
+TEST(ClosedLoopTest, NoisyRunsAreSeededAndDifferFromTheCleanRun) {
+  ClosedLoopConfig noisy = configOf("trot_forward_noisy");
+  noisy.scenario.duration = 2.5;
+  ClosedLoopConfig other_seed = noisy;
+  other_seed.sim.noise_seed = noisy.sim.noise_seed + 1;
+  ClosedLoopConfig clean = noisy;
+  clean.sim.sensor_noise = false;
+  ClosedLoop a(noisy), b(noisy), c(other_seed), d(clean);
+  const ClosedLoopResult ra = a.run(), rb = b.run(), rc = c.run(), rd = d.run();
+  ASSERT_EQ(ra.samples.size(), rb.samples.size());
+  EXPECT_EQ(ra.samples.back().p_WB, rb.samples.back().p_WB);
+  EXPECT_EQ(ra.samples.back().theta_WB, rb.samples.back().theta_WB);
+  EXPECT_NE(ra.samples.back().p_WB, rc.samples.back().p_WB);
+  EXPECT_NE(ra.samples.back().p_WB, rd.samples.back().p_WB);
+  for (const ClosedLoopResult* r : {&ra, &rc, &rd}) EXPECT_FALSE(r->metrics.fell);
+}
+
 TEST(ClosedLoopTest, FixedLatencyRunsAreBitIdentical) {
   ClosedLoopConfig config = configOf("trot_forward");
   config.scenario.duration = 2.5;

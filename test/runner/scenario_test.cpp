@@ -123,11 +123,13 @@ TEST(ScenarioTest, MissingFileIsNamed) {
 TEST(ScenarioTest, EveryShippedScenarioParses) {
   const std::string dir = std::string(LEGGED_NMPC_SOURCE_DIR) + "/config/scenarios/";
   for (const char* name : {"stand", "trot_in_place", "trot_forward", "trot_fast", "trot_lateral",
-                           "trot_turn", "gait_tour", "push_lateral"}) {
+                           "trot_turn", "gait_tour", "push_lateral", "trot_forward_noisy"}) {
     const Scenario s = loadScenario(dir + name + ".yaml", {});
     EXPECT_EQ(s.name, name);
     EXPECT_GT(s.duration, 0.0);
   }
+  EXPECT_TRUE(loadScenario(dir + "trot_forward_noisy.yaml", {}).sensor_noise);
+  EXPECT_FALSE(loadScenario(dir + "trot_forward.yaml", {}).sensor_noise);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -492,14 +493,17 @@ TEST(MujocoSim, FrictionSettingDecidesWhetherTheFeetSlide) {
   EXPECT_NEAR(meanFootSlipUnderLateralForce(kMu), predicted, 0.3 * predicted);
 }
 
-TEST(MujocoSim, SensorNoiseIsSeededWithTheConfiguredStdDevAndLeavesTheTruthAlone) {
+// Runs four twins standing for kSteps (two noisy with the same seed, one noisy with another
+// seed, one clean), all driven by the CLEAN readout so that their trajectories stay identical,
+// and checks: same seed -> bit-identical readings, other seed -> different readings in every
+// channel, sample standard deviation of (measured - true) per channel within 5 % of @p noise
+// (the relative standard error of a sample std of n normal draws is 1/sqrt(2n): 0.7 % for the
+// 9000 IMU samples, 0.4 % for the 36000 encoder samples, so 5 % is > 6 standard errors), zero
+// mean within 5 standard errors, and ground truth bit-identical to the clean twin.
+void expectSeededNoiseWithStdDevs(const SimNoiseSettings& noise) {
   SimSettings noisy;
   noisy.sensor_noise = true;
-  noisy.noise.imu_orientation = 0.01;
-  noisy.noise.imu_angular_velocity = 0.02;
-  noisy.noise.imu_linear_acceleration = 0.1;
-  noisy.noise.joint_position = 0.003;
-  noisy.noise.joint_velocity = 0.05;
+  noisy.noise = noise;
   noisy.noise_seed = 42;
   MujocoSim a(kScenePath, noisy);
   MujocoSim b(kScenePath, noisy);
@@ -515,14 +519,21 @@ TEST(MujocoSim, SensorNoiseIsSeededWithTheConfiguredStdDevAndLeavesTheTruthAlone
   Eigen::Array<double, 5, 1> count;
   count << 3, 3, 3, 12, 12;
   count *= kSteps;
-  bool differs_from_other_seed = false;
+  std::array<bool, 5> differs_from_other_seed{};
   for (int k = 0; k < kSteps; ++k) {
-    // Every sim is driven by the CLEAN readout, so that the trajectories stay identical.
     for (MujocoSim* sim : {&a, &b, &c, &clean}) sim->step(standingPd(*sim));
     const SimSensors& y = a.sensors();
-    ASSERT_EQ(y.q_joints, b.sensors().q_joints);
+    const SimSensors& y_c = c.sensors();
+    ASSERT_EQ(y.imu.quat_WI.coeffs(), b.sensors().imu.quat_WI.coeffs());
+    ASSERT_EQ(y.imu.omega_I, b.sensors().imu.omega_I);
     ASSERT_EQ(y.imu.acc_I, b.sensors().imu.acc_I);
-    differs_from_other_seed |= y.imu.omega_I != c.sensors().imu.omega_I;
+    ASSERT_EQ(y.q_joints, b.sensors().q_joints);
+    ASSERT_EQ(y.v_joints, b.sensors().v_joints);
+    differs_from_other_seed[0] |= y.imu.quat_WI.coeffs() != y_c.imu.quat_WI.coeffs();
+    differs_from_other_seed[1] |= y.imu.omega_I != y_c.imu.omega_I;
+    differs_from_other_seed[2] |= y.imu.acc_I != y_c.imu.acc_I;
+    differs_from_other_seed[3] |= y.q_joints != y_c.q_joints;
+    differs_from_other_seed[4] |= y.v_joints != y_c.v_joints;
     const SimImuReading& truth = a.imuGroundTruth();
     const Eigen::AngleAxisd dq(truth.quat_WI.conjugate() * y.imu.quat_WI);
     const Eigen::Vector3d rotvec = dq.angle() * dq.axis();
@@ -534,12 +545,19 @@ TEST(MujocoSim, SensorNoiseIsSeededWithTheConfiguredStdDevAndLeavesTheTruthAlone
       sq(ch) += err[ch].squaredNorm();
     }
   }
-  EXPECT_TRUE(differs_from_other_seed);
+  for (int ch = 0; ch < 5; ++ch) EXPECT_TRUE(differs_from_other_seed[ch]) << "channel " << ch;
   // Ground truth is unaffected by the noise (bit-identical to the noise-free twin).
   expectBitIdentical(a, clean);
   EXPECT_EQ(a.state().q, clean.state().q);
+  EXPECT_EQ(a.state().v, clean.state().v);
+  EXPECT_EQ(a.jointPositions(), clean.jointPositions());
+  EXPECT_EQ(a.jointVelocities(), clean.jointVelocities());
   EXPECT_EQ(a.imuGroundTruth().acc_I, clean.sensors().imu.acc_I);
-  const std::array<double, 5> sigma = {0.01, 0.02, 0.1, 0.003, 0.05};
+  EXPECT_EQ(a.imuGroundTruth().omega_I, clean.sensors().imu.omega_I);
+  EXPECT_EQ(a.imuGroundTruth().quat_WI.coeffs(), clean.sensors().imu.quat_WI.coeffs());
+  const std::array<double, 5> sigma = {noise.imu_orientation, noise.imu_angular_velocity,
+                                       noise.imu_linear_acceleration, noise.joint_position,
+                                       noise.joint_velocity};
   for (int ch = 0; ch < 5; ++ch) {
     const double mean = sum(ch) / count(ch);
     const double std_dev = std::sqrt(sq(ch) / count(ch) - mean * mean);
@@ -553,6 +571,27 @@ TEST(MujocoSim, SensorNoiseIsSeededWithTheConfiguredStdDevAndLeavesTheTruthAlone
   a.resetStanding(defaultJoints());
   a.step(Vector12::Zero());
   EXPECT_EQ(a.sensors().q_joints, first);
+}
+
+TEST(MujocoSim, SensorNoiseIsSeededWithTheConfiguredStdDevAndLeavesTheTruthAlone) {
+  SimNoiseSettings noise;
+  noise.imu_orientation = 0.01;
+  noise.imu_angular_velocity = 0.02;
+  noise.imu_linear_acceleration = 0.1;
+  noise.joint_position = 0.003;
+  noise.joint_velocity = 0.05;
+  expectSeededNoiseWithStdDevs(noise);
+}
+
+// The documented defaults of sim_settings.h (what a scenario's `sensor_noise: true` uses).
+TEST(MujocoSim, DefaultSensorNoiseHasTheDocumentedStdDevs) {
+  const SimNoiseSettings noise;
+  EXPECT_EQ(noise.imu_orientation, 0.002);
+  EXPECT_EQ(noise.imu_angular_velocity, 0.005);
+  EXPECT_EQ(noise.imu_linear_acceleration, 0.05);
+  EXPECT_EQ(noise.joint_position, 0.0005);
+  EXPECT_EQ(noise.joint_velocity, 0.01);
+  expectSeededNoiseWithStdDevs(noise);
 }
 
 // With a delay of d steps, the delayed sim driven by u_k follows exactly the undelayed sim
