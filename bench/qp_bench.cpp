@@ -1,6 +1,8 @@
 /// @file qp_bench.cpp
-/// Structured QP on the trot-shaped problem (N = 67, nx = nu = 24, 14 equality rows per stage):
-/// projection, Riccati recursion, the whole solve, and the SuiteSparse KKT reference.
+/// Structured QP on the trot-shaped problem (N = 67, nx = nu = 24, 14 equality rows per stage
+/// with the trot's equality pattern, random_lq_problem.h): projection, Riccati recursion, the
+/// whole solve, and the SuiteSparse KKT reference; plus the projection of the same sizes with a
+/// dense random D (no structure to exploit) for comparison.
 
 #include <benchmark/benchmark.h>
 
@@ -32,6 +34,17 @@ void BM_ProjectionTrot(benchmark::State& state) {
   }
 }
 LEGGED_NMPC_BENCHMARK(BM_ProjectionTrot);
+
+// The same projection when D is dense (14 x 24 random): the worst case.
+void BM_ProjectionDenseTrot(benchmark::State& state) {
+  static LqProblem problem = makeDenseTrotShapedLqProblem();
+  static RiccatiSolver solver(problem.dimensions());
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(solver.projectConstraints(problem));
+    benchmark::ClobberMemory();
+  }
+}
+LEGGED_NMPC_BENCHMARK(BM_ProjectionDenseTrot);
 
 // Backward + forward Riccati pass on the already projected problem (projected input size 10).
 void BM_RiccatiTrot(benchmark::State& state) {

@@ -77,6 +77,41 @@ TEST(RiccatiSolver, MatchesSparseReferenceOnTrotProblemWith14Rows) {
   expectMatchesReference(makeTrotShapedLqProblem(3), {0, 20, 45, 66});
 }
 
+// The legged equality pattern (unit "force = 0" rows, velocity rows on the joint velocities)
+// with a random contact combination per stage, as over a gait tour; on some stages the force
+// rows get a non-zero C and a non-unit pivot and the velocity rows touch forces too, so every
+// branch of the structure detection is exercised against the reference.
+TEST(RiccatiSolver, MatchesSparseReferenceOnLeggedPatterns) {
+  std::mt19937 rng(8);
+  for (int trial = 0; trial < 2; ++trial) {
+    LqProblem problem(LqDimensions::uniform(40, 24, 24, 16));
+    fillRandomLqProblem(std::vector<int>(40, 0), rng, &problem);
+    for (int k = 0; k < 40; ++k) {
+      std::uniform_int_distribution<int> pattern(0, 15);
+      const int p = pattern(rng);
+      LqStage& st = problem.stage(k);
+      fillLeggedConstraintPattern({(p & 1) != 0, (p & 2) != 0, (p & 4) != 0, (p & 8) != 0}, rng,
+                                  &st);
+      if (k % 3 == 1) {
+        for (int i = 0; i < st.numConstraints(); ++i) {
+          if (st.D().row(i).tail(12).isZero()) {
+            st.D().row(i) *= -2.5;
+            st.C().row(i) = randomGaussianMatrix(1, 24, rng);
+          } else {
+            st.D()(i, 2) = 0.75;
+          }
+        }
+      }
+    }
+    SCOPED_TRACE(trial);
+    expectMatchesReference(problem, {0, 1, 13, 38, 39});
+  }
+}
+
+TEST(RiccatiSolver, MatchesSparseReferenceOnDenseTrotShapedProblem) {
+  expectMatchesReference(makeDenseTrotShapedLqProblem(5), {0, 30, 66});
+}
+
 TEST(RiccatiSolver, MatchesSparseReferenceOnSmallProblemsWithVaryingSizes) {
   std::mt19937 rng(11);
   for (int trial = 0; trial < 20; ++trial) {

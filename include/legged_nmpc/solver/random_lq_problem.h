@@ -7,6 +7,7 @@
 /// D (full row rank with probability one), offsets and gradients of order one.
 
 #include <Eigen/Core>
+#include <array>
 #include <random>
 #include <vector>
 
@@ -58,10 +59,59 @@ inline void fillRandomLqProblem(const std::vector<int>& nc, std::mt19937& rng,
   problem->dx0() = randomGaussianMatrix(static_cast<int>(problem->dx0().size()), 1, rng);
 }
 
+/// Equality pattern of one legged-robot stage with 4 legs, inputs u = [f (12); v_j (12)] (3
+/// force components and 3 joint velocities per leg, leg-major): per stance leg 3 foot-velocity
+/// rows, per swing leg 3 "force = 0" rows and 1 normal-velocity row, stacked leg by leg (the
+/// layout of ocp/foot_constraints.h). Velocity rows have dense random C and random D on all
+/// joint-velocity inputs and zero D on the forces (the full-centroidal model's base twist
+/// couples every joint velocity); force rows are unit rows of D with C = 0. Fills C, D, e and
+/// sets nc for @p stance (one flag per leg). Requires nu = 24 and nc_max >= 16 - #stance.
+inline void fillLeggedConstraintPattern(const std::array<bool, 4>& stance, std::mt19937& rng,
+                                        LqStage* stage) {
+  int rows = 0;
+  for (bool s : stance) rows += s ? 3 : 4;
+  stage->setNumConstraints(rows);
+  auto C = stage->C();
+  auto D = stage->D();
+  C.setZero();
+  D.setZero();
+  stage->e() = randomGaussianMatrix(rows, 1, rng);
+  const int nx = stage->nx();
+  int row = 0;
+  auto velocity_row = [&](int r) {
+    C.row(r) = randomGaussianMatrix(1, nx, rng);
+    D.row(r).tail(12) = randomGaussianMatrix(1, 12, rng);
+  };
+  for (int leg = 0; leg < 4; ++leg) {
+    if (stance[static_cast<std::size_t>(leg)]) {
+      for (int i = 0; i < 3; ++i) velocity_row(row++);
+    } else {
+      for (int i = 0; i < 3; ++i) D(row++, 3 * leg + i) = 1.0;
+      velocity_row(row++);
+    }
+  }
+}
+
 /// The trot-shaped benchmark problem: N = 67 stages, nx = nu = 24, 14 equality rows per stage
-/// (2 stance legs x 3 foot-velocity rows + 2 swing legs x (3 force rows + 1 normal-velocity
-/// row)), dense random data. @p seed makes it reproducible.
+/// with the trot's equality pattern (fillLeggedConstraintPattern): LF + RH in stance and RF + LH
+/// in swing, swapping every 0.35 s gait phase (23 stages of 15 ms); dense random dynamics and
+/// cost. @p seed makes it reproducible.
 inline LqProblem makeTrotShapedLqProblem(unsigned seed = 42) {
+  constexpr int kHorizon = 67, kNx = 24, kNu = 24, kNc = 14;
+  LqProblem problem(LqDimensions::uniform(kHorizon, kNx, kNu, kNc));
+  std::mt19937 rng(seed);
+  fillRandomLqProblem(std::vector<int>(kHorizon, kNc), rng, &problem);
+  for (int k = 0; k < kHorizon; ++k) {
+    const bool diagonal_a = (k / 23) % 2 == 0;  // LF + RH in stance
+    fillLeggedConstraintPattern({diagonal_a, !diagonal_a, !diagonal_a, diagonal_a}, rng,
+                                &problem.stage(k));
+  }
+  return problem;
+}
+
+/// The same problem sizes with dense random D (14 x 24, no structure to exploit): the
+/// worst case of the projection.
+inline LqProblem makeDenseTrotShapedLqProblem(unsigned seed = 42) {
   constexpr int kHorizon = 67, kNx = 24, kNu = 24, kNc = 14;
   LqProblem problem(LqDimensions::uniform(kHorizon, kNx, kNu, kNc));
   std::mt19937 rng(seed);

@@ -70,19 +70,23 @@ class RiccatiSolver {
       : dims_((dims.validate(), dims)),
         settings_(settings),
         projection_(dims, settings.rank_tolerance) {
+    int nx_max = 1, nu_max = 0;
+    for (int n : dims.nx) nx_max = std::max(nx_max, n);
+    for (int n : dims.nu) nu_max = std::max(nu_max, n);
+    ws_.PBA.setZero(nx_max, nu_max + nx_max);
+    ws_.W.setZero(nu_max + nx_max, nu_max + nx_max);
+    ws_.w.setZero(nu_max + nx_max);
+    ws_.L.setZero(nu_max, nu_max);
+    ws_.ux.setZero(nu_max + nx_max);
+    ws_.Pb.setZero(nx_max);
+    ws_.vec.setZero(nu_max + nx_max);
+    ws_.nu_p.setZero(std::max(nu_max, 1));
+    ws_.KK.setZero(nu_max, nx_max);
     for (int k = 0; k < dims.horizon(); ++k) {
-      const int nx = dims.nx[k], nx_next = dims.nx[k + 1], nu = dims.nu[k];
-      Workspace ws;
-      ws.PBA.setZero(nx_next, nu + nx);
-      ws.W.setZero(nu + nx, nu + nx);
-      ws.w.setZero(nu + nx);
-      ws.L.setZero(nu, nu);
-      ws.KK.setZero(nu, nx);
-      ws.kk.setZero(nu);
-      ws.ux.setZero(nu + nx);
-      ws.Pb.setZero(nx_next);
-      ws.vec.setZero(nu + std::max(nx, nx_next));
-      workspace_.push_back(std::move(ws));
+      Gains g;
+      g.KK.setZero(dims.nu[k], dims.nx[k]);
+      g.kk.setZero(dims.nu[k]);
+      gains_.push_back(std::move(g));
     }
   }
 
@@ -137,12 +141,13 @@ class RiccatiSolver {
     sol.dx[0] = problem.dx0();
     for (int k = 0; k < n_stages; ++k) {
       const ProjectedStage& ps = projection_.projected(k);
-      Workspace& ws = workspace_[static_cast<std::size_t>(k)];
+      Workspace& ws = ws_;
+      Gains& gk = gains_[static_cast<std::size_t>(k)];
       const int m = ps.m, nx = ps.nx;
       auto ux = ws.ux.head(m + nx);
       ux.tail(nx) = sol.dx[k];
-      ux.head(m) = ws.kk.tail(m);
-      ux.head(m).noalias() += ws.KK.bottomRows(m) * sol.dx[k];
+      ux.head(m) = gk.kk.tail(m);
+      ux.head(m).noalias() += gk.KK.bottomRows(m) * sol.dx[k];
       sol.dx[k + 1] = ps.b;
       sol.dx[k + 1].noalias() += ps.BA.leftCols(m + nx) * ux;
     }
@@ -164,41 +169,49 @@ class RiccatiSolver {
     for (int k = 0; k < n_stages; ++k) {
       const ProjectedStage& ps = projection_.projected(k);
       const LqStage& stage = problem.stage(k);
-      Workspace& ws = workspace_[static_cast<std::size_t>(k)];
+      Workspace& ws = ws_;
+      Gains& gk = gains_[static_cast<std::size_t>(k)];
       const int nc = ps.nc, m = ps.m, nu = ps.nu;
       sol.nc[k] = nc;
       auto u_rot = ws.ux.head(nu);  // [v1; du~] in rotated coordinates
-      u_rot.tail(m) = ws.kk.tail(m);
-      u_rot.tail(m).noalias() += ws.KK.bottomRows(m) * sol.dx[k];
+      u_rot.tail(m) = gk.kk.tail(m);
+      u_rot.tail(m).noalias() += gk.KK.bottomRows(m) * sol.dx[k];
       if (nc == 0) {
         sol.du[k] = u_rot;
         if (settings_.compute_feedback_gains) {
-          sol.K[k] = ws.KK;
-          sol.k_ff[k] = ws.kk;
+          sol.K[k] = gk.KK;
+          sol.k_ff[k] = gk.kk;
         }
         sol.nu[k].setZero();
         continue;
       }
       u_rot.head(nc) = ps.khat.head(nc);
       u_rot.head(nc).noalias() += ps.Khat.topRows(nc) * sol.dx[k];
-      sol.du[k].noalias() = ps.Qu * u_rot;
       if (settings_.compute_feedback_gains) {
-        ws.KK.topRows(nc) = ps.Khat.topRows(nc);
-        ws.kk.head(nc) = ps.khat.head(nc);
-        sol.K[k].noalias() = ps.Qu * ws.KK;
-        sol.k_ff[k].noalias() = ps.Qu * ws.kk;
+        // [Khat; K~] and [khat; k~] in scratch (rotateToOriginal consumes its input).
+        auto KK = ws.KK.topLeftCorner(nu, ps.nx);
+        KK.topRows(nc) = ps.Khat.topRows(nc);
+        KK.bottomRows(m) = gk.KK.bottomRows(m);
+        auto kk = ws.vec.head(nu);
+        kk.head(nc) = ps.khat.head(nc);
+        kk.tail(m) = gk.kk.tail(m);
+        projection_.rotateToOriginal(k, KK, sol.K[k]);
+        projection_.rotateToOriginal(k, kk, sol.k_ff[k]);
       }
+      projection_.rotateToOriginal(k, u_rot, sol.du[k]);
 
-      // nu = -R^-1 Q1^T (R du + S dx + r + B^T lambda_{k+1}).
+      // D_p^T nu_p = -g with g = R du + S dx + r + B^T lambda_{k+1}; in rotated coordinates
+      // R_tri nu_p = -(Qu^T g).head(nc) (rows of D in the projection's row order).
       auto g = ws.vec.head(nu);
       g = stage.r;
       g.noalias() += stage.R * sol.du[k];
       g.noalias() += stage.S * sol.dx[k];
       g.noalias() += stage.B.transpose() * sol.lambda[k + 1];
-      auto nu_k = sol.nu[k].head(nc);
-      nu_k.noalias() = ps.Qu.leftCols(nc).transpose() * g;
-      ps.qr.topLeftCorner(nc, nc).triangularView<Eigen::Upper>().solveInPlace(nu_k);
-      nu_k = -nu_k;
+      auto nu_p = ws.nu_p.head(nc);
+      auto scratch = ws.ux.head(nu);
+      projection_.rotatedConstrainedPart(k, g, scratch, nu_p);
+      ps.Rtri.topLeftCorner(nc, nc).triangularView<Eigen::Upper>().solveInPlace(nu_p);
+      for (int i = 0; i < nc; ++i) sol.nu[k](ps.row_perm(i)) = -nu_p(i);
       sol.nu[k].tail(sol.nu[k].size() - nc).setZero();
     }
     for (int k = 0; k < n_stages; ++k) {
@@ -221,38 +234,45 @@ class RiccatiSolver {
   void setComputeFeedbackGains(bool on) { settings_.compute_feedback_gains = on; }
 
  private:
+  // Scratch shared by all stages (sized for the largest): per-stage copies would push the
+  // working set out of cache. Only the gains of the rotated problem persist per stage.
   struct Workspace {
-    Eigen::MatrixXd PBA;  // nx_next x (nu + nx): P_{k+1} [B~ A~]
-    Eigen::MatrixXd W;    // (nu + nx)^2, lower: H + BA^T P BA; Cholesky in W_uu; Z^T in W_xu
-    Eigen::VectorXd w;    // nu + nx
-    Eigen::MatrixXd L;    // nu x nu: copy of W_uu for regularization retries
-    Eigen::MatrixXd KK;   // nu x nx: [Khat; K~] (rotated input coordinates)
-    Eigen::VectorXd kk;   // nu: [khat; k~]
+    Eigen::MatrixXd PBA;  // nx_next x (m + nx): P_{k+1} [B~ A~]
+    Eigen::MatrixXd W;    // (m + nx)^2, lower: H + BA^T P BA; Cholesky in W_uu; Z^T in W_xu
+    Eigen::VectorXd w;    // m + nx
+    Eigen::MatrixXd L;    // m x m: copy of W_uu for regularization retries
     Eigen::VectorXd ux;   // nu + nx
     Eigen::VectorXd Pb;   // nx_next
-    Eigen::VectorXd vec;  // nu + max(nx, nx_next)
+    Eigen::VectorXd vec;  // nu + nx
+    Eigen::VectorXd nu_p; // nu: equality multipliers in the projection's row order
+    Eigen::MatrixXd KK;   // nu x nx: gains in rotated coordinates, consumed by the rotation
+  };
+  struct Gains {
+    Eigen::MatrixXd KK;  // nu x nx: [Khat; K~] (rotated input coordinates)
+    Eigen::VectorXd kk;  // nu: [khat; k~]
   };
 
   QpStatus backwardStep(int k, LqSolution& sol) {
     const ProjectedStage& ps = projection_.projected(k);
-    Workspace& ws = workspace_[static_cast<std::size_t>(k)];
+    Workspace& ws = ws_;
+    Gains& gk = gains_[static_cast<std::size_t>(k)];
     const int m = ps.m, nx = ps.nx, d = m + ps.nx;
     const Eigen::MatrixXd& P_next = sol.P[k + 1];
     const Eigen::VectorXd& p_next = sol.p[k + 1];
     const auto BA = ps.BA.leftCols(d);
 
-    auto PBA = ws.PBA.leftCols(d);
+    auto PBA = ws.PBA.topLeftCorner(ps.nx_next, d);
     PBA.noalias() = P_next * BA;
     auto W = ws.W.topLeftCorner(d, d);
     W.triangularView<Eigen::Lower>() = ps.H.topLeftCorner(d, d);
     W.triangularView<Eigen::Lower>() += BA.transpose() * PBA;
-    ws.Pb = p_next;
-    ws.Pb.noalias() += P_next * ps.b;
+    auto Pb = ws.Pb.head(ps.nx_next);
+    Pb = p_next;
+    Pb.noalias() += P_next * ps.b;
     auto w = ws.w.head(d);
     w = ps.h.head(d);
-    w.noalias() += BA.transpose() * ws.Pb;
-    double c = sol.value_constant[k + 1] + ps.c + ps.b.dot(p_next) +
-               0.5 * ps.b.dot(ws.Pb - p_next);
+    w.noalias() += BA.transpose() * Pb;
+    double c = sol.value_constant[k + 1] + ps.c + ps.b.dot(p_next) + 0.5 * ps.b.dot(Pb - p_next);
 
     Eigen::MatrixXd& P = sol.P[k];
     auto p = sol.p[k].head(nx);
@@ -266,10 +286,10 @@ class RiccatiSolver {
       auto z = w.head(m);
       L.solveInPlace(z);
       // K~ = -L^-T Z, k~ = -L^-T z.
-      auto Kt = ws.KK.bottomRows(m);
+      auto Kt = gk.KK.bottomRows(m);
       Kt = -Zt.transpose();
       L.transpose().solveInPlace(Kt);
-      auto kt = ws.kk.tail(m);
+      auto kt = gk.kk.tail(m);
       kt = -z;
       L.transpose().solveInPlace(kt);
       P.triangularView<Eigen::Lower>() = W.bottomRightCorner(nx, nx);
@@ -343,7 +363,8 @@ class RiccatiSolver {
   LqDimensions dims_;
   RiccatiSettings settings_;
   ConstraintProjection projection_;
-  std::vector<Workspace> workspace_;
+  Workspace ws_;
+  std::vector<Gains> gains_;
   RiccatiInfo info_;
 };
 
