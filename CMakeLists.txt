@@ -26,15 +26,21 @@ endif()
 option(LEGGED_NMPC_WITH_ROS "Build the ROS 1 nodes (needs catkin and roscpp)" ${_legged_nmpc_ros_default})
 option(LEGGED_NMPC_BUILD_TESTS "Build the gtest suites" ON)
 option(LEGGED_NMPC_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
-option(LEGGED_NMPC_NATIVE "Compile with -march=native (faster, not portable)" OFF)
+# The QP and the model are small dense kernels (24 x 24 blocks): with the build machine's vector
+# units (AVX2/AVX-512 + FMA instead of the SSE2 baseline) Eigen runs them 2-4x faster, so native
+# code is the default, as in OCS2. The flag is a PUBLIC compile option of the core so that every
+# consumer (our nodes, tests, and projects using the installed package) compiles Eigen with the
+# same vector width and alignment: mixing them would break the ABI of fixed-size Eigen members.
+# Turn it OFF for binaries that must run on other CPUs (e.g. a Debian package).
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-march=native LEGGED_NMPC_COMPILER_HAS_MARCH_NATIVE)
+option(LEGGED_NMPC_NATIVE "Compile for this machine's CPU (-march=native; faster, not portable)"
+  ${LEGGED_NMPC_COMPILER_HAS_MARCH_NATIVE})
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
-if(LEGGED_NMPC_NATIVE)
-  add_compile_options(-march=native)
-endif()
 
 # ---------------------------------------------------------------------------------------------
 # Dependencies (all from Debian's packages, see scripts/deps.sh)
@@ -100,6 +106,9 @@ target_link_libraries(legged_nmpc_core
   PUBLIC Eigen3::Eigen Threads::Threads yaml-cpp
   PRIVATE ${urdfdom_LIBRARIES} ${SUITESPARSE_LIBRARIES})
 target_compile_definitions(legged_nmpc_core PUBLIC EIGEN_MPL2_ONLY)
+if(LEGGED_NMPC_NATIVE)
+  target_compile_options(legged_nmpc_core PUBLIC -march=native)
+endif()
 
 # The MuJoCo wrapper lives in its own library so that the core stays MuJoCo-free.
 file(GLOB_RECURSE LEGGED_NMPC_SIM_SOURCES CONFIGURE_DEPENDS
