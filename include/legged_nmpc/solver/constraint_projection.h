@@ -343,13 +343,11 @@ class ConstraintProjection {
       return;
     }
     if (ps.nG > 0) {
+      // x's rows are free scratch here: the scatter below overwrites all of them.
       auto wg = w.middleRows(ps.ns, ps.nG);
-      for (Eigen::Index c = 0; c < w.cols(); ++c) {
-        // x's rows are free scratch here: they are overwritten by the scatter below.
-        auto tmp = x.col(c).head(ps.nG);
-        tmp.noalias() = ps.QG.topLeftCorner(ps.nG, ps.nG) * wg.col(c);
-        wg.col(c) = tmp;
-      }
+      auto tmp = x.topRows(ps.nG);
+      tmp.noalias() = ps.QG.topLeftCorner(ps.nG, ps.nG) * wg;
+      wg = tmp;
     }
     for (int a = 0; a < ps.num_runs; ++a) {
       const int da = ps.run_dst(a), la = ps.run_dst(a + 1) - da;
