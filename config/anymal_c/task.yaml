@@ -27,6 +27,10 @@ cost:
 barrier:
   mu: 0.1
   delta: 5.0
+  # Subtract each barrier's tangent at the tracking reference (soft_constraints.h), so that a
+  # feasible reference stays optimal: without it the friction-cone barrier pushes every stance
+  # force up by ~mu/f_z against R and a standing plan bobs (joint velocities ~5e-3 rad/s).
+  recentering: true
 
 # Regularized friction cone of stance feet: mu_c f_z - sqrt(f_x^2 + f_y^2 + eps) >= 0.
 friction_cone:

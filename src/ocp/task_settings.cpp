@@ -106,7 +106,13 @@ TaskSettings loadTaskSettings(const ConfigNode& root) {
   s.weights.contact_forces = nonNegativeVector<3 * kNumLegs>(r, "contact_forces");
   s.weights.foot_velocities = nonNegativeVector<3 * kNumLegs>(r, "foot_velocities");
 
-  s.barrier = loadRelaxedBarrierSettings(root.child("barrier"));
+  const ConfigNode barrier = root.child("barrier");
+  barrier.expectKeys({"mu", "delta", "recentering"});
+  // Read like loadRelaxedBarrierSettings (strict about its own two keys), because this section
+  // also selects the gradient recentering.
+  s.barrier.mu = positive(barrier, "mu");
+  s.barrier.delta = positive(barrier, "delta");
+  s.barrier_recentering = barrier.get<bool>("recentering");
   const ConfigNode cone = root.child("friction_cone");
   cone.expectKeys({"friction_coefficient", "regularization", "curvature"});
   {

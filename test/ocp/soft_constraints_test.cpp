@@ -15,10 +15,11 @@ using test::AnymalSetup;
 using test::numericalJacobian;
 using test::relativeError;
 
-SoftConstraints makeSoft(BarrierCurvature curvature, bool pos = true, bool vel = true) {
+SoftConstraints makeSoft(BarrierCurvature curvature, bool pos = true, bool vel = true,
+                         bool recenter = false) {
   const AnymalSetup& a = AnymalSetup::get();
   return SoftConstraints(LocomotionProblem::jointLimitsOf(a.model), pos, vel,
-                         a.task.friction_cone, a.task.barrier, curvature);
+                         a.task.friction_cone, a.task.barrier, curvature, recenter);
 }
 
 TEST(SoftConstraints, LimitsComeFromTheUrdf) {
@@ -116,6 +117,66 @@ TEST(SoftConstraints, SwitchesAndFrictionMargin) {
   EXPECT_NEAR(on.frictionMargin(u, ContactFlags::stance()), 15.0 - std::sqrt(50.0), 1e-12);
   EXPECT_NEAR(on.frictionMargin(u, ContactFlags::parse("LF_LH")), 50.0 - std::sqrt(50.0), 1e-12);
   EXPECT_TRUE(std::isinf(on.frictionMargin(u, ContactFlags::fly())));
+}
+
+TEST(SoftConstraints, RecenteredPenaltyIsFlatAtTheReference) {
+  // P_c(z) = P(z) − P(z_ref) − ∇P(z_ref)ᵀ(z − z_ref): zero value and gradient at the
+  // reference, the same curvature, exact gradients elsewhere, non-negative (P is convex).
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  const ContactFlags contacts = ContactFlags::parse("LF_RF_LH");
+  const SoftConstraints plain = makeSoft(BarrierCurvature::kGaussNewton);
+  const SoftConstraints soft = makeSoft(BarrierCurvature::kGaussNewton, true, true, true);
+  ASSERT_TRUE(soft.recentered());
+  StateVector s_ref = StateVector::Zero();
+  s_ref.tail<12>() = AnymalSetup::get().legs.default_joint_positions;
+  InputVector u_ref = InputVector::Zero();
+  for (int leg : {0, 1, 2}) u_ref(3 * leg + 2) = 52.13 * 9.81 / 3.0;
+  // At the reference: no value, no gradient (the plain barrier has both).
+  Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(24, 24), R = Eigen::MatrixXd::Zero(24, 24);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(24), r = Eigen::VectorXd::Zero(24);
+  EXPECT_NEAR(soft.addStateQuadratic(1.0, s_ref, s_ref, Q, q), 0.0, 1e-14);
+  EXPECT_NEAR(soft.addInputQuadratic(1.0, u_ref, u_ref, contacts, R, r), 0.0, 1e-14);
+  EXPECT_LT(q.norm() + r.norm(), 1e-14);
+  EXPECT_EQ(soft.stateValue(s_ref, s_ref), 0.0);
+  EXPECT_EQ(soft.inputValue(u_ref, u_ref, contacts), 0.0);
+  StateVector g_s;
+  InputVector g_u;
+  plain.stateGradient(s_ref, &g_s);
+  plain.inputGradient(u_ref, contacts, &g_u);
+  EXPECT_GT(std::abs(g_u(2)), 1e-4);   // the cone pushes f_z up at m·g/3
+  EXPECT_GT(std::abs(g_s(12)), 5e-4);  // LF_HAA sits off the middle of its range
+  for (int trial = 0; trial < 10; ++trial) {
+    StateVector s = s_ref;
+    for (int j = 0; j < 12; ++j) s(12 + j) += 0.5 * uni(rng);
+    InputVector u = u_ref;
+    for (int i = 0; i < 24; ++i) u(i) += (i < 12 ? 40.0 : 8.0) * uni(rng);
+    Eigen::MatrixXd Qc = Eigen::MatrixXd::Zero(24, 24), Qp = Qc, Rc = Qc, Rp = Qc;
+    Eigen::VectorXd qc = Eigen::VectorXd::Zero(24), qp = qc, rc = qc, rp = qc;
+    const double vs = soft.addStateQuadratic(1.0, s, s_ref, Qc, qc);
+    const double vu = soft.addInputQuadratic(1.0, u, u_ref, contacts, Rc, rc);
+    plain.addStateQuadratic(1.0, s, Qp, qp);
+    plain.addInputQuadratic(1.0, u, contacts, Rp, rp);
+    EXPECT_NEAR(vs, soft.stateValue(s, s_ref), 1e-12);
+    EXPECT_NEAR(vu, soft.inputValue(u, u_ref, contacts), 1e-12);
+    EXPECT_GE(vs, 0.0);
+    EXPECT_GE(vu, 0.0);
+    EXPECT_EQ(Qc, Qp);
+    EXPECT_EQ(Rc, Rp);
+    const auto fs = [&](const Eigen::VectorXd& x) {
+      return Eigen::VectorXd::Constant(1, soft.stateValue(x, s_ref));
+    };
+    const auto fu = [&](const Eigen::VectorXd& x) {
+      return Eigen::VectorXd::Constant(1, soft.inputValue(x, u_ref, contacts));
+    };
+    EXPECT_LT(relativeError(qc.transpose(), numericalJacobian(fs, s)), 1e-6);
+    EXPECT_LT(relativeError(rc.transpose(), numericalJacobian(fu, u)), 1e-6);
+  }
+  // Without recentering the reference overloads are the plain penalties.
+  const StateVector s = s_ref + StateVector::Constant(0.1);
+  EXPECT_EQ(plain.stateValue(s, s_ref), plain.stateValue(s));
+  EXPECT_EQ(plain.inputValue(u_ref, InputVector::Zero(), contacts),
+            plain.inputValue(u_ref, contacts));
 }
 
 }  // namespace

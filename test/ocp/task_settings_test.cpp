@@ -49,6 +49,7 @@ TEST(TaskSettings, FileHoldsTheReferenceValues) {
   EXPECT_EQ(s.weights.foot_velocities, (Eigen::Matrix<double, 12, 1>::Constant(5000.0)));
   EXPECT_EQ(s.barrier.mu, 0.1);
   EXPECT_EQ(s.barrier.delta, 5.0);
+  EXPECT_TRUE(s.barrier_recentering);
   EXPECT_EQ(s.friction_cone.friction_coefficient, 0.5);
   EXPECT_EQ(s.friction_cone.regularization, 25.0);
   EXPECT_EQ(s.friction_cone_curvature, BarrierCurvature::kGaussNewton);
@@ -63,6 +64,7 @@ TEST(TaskSettings, FileHoldsTheReferenceValues) {
   EXPECT_EQ(d.weights.foot_velocities, s.weights.foot_velocities);
   EXPECT_EQ(d.horizon, s.horizon);
   EXPECT_EQ(d.barrier.delta, s.barrier.delta);
+  EXPECT_EQ(d.barrier_recentering, s.barrier_recentering);
 }
 
 TEST(TaskSettings, StrictErrorsNameFileAndKey) {
@@ -81,6 +83,9 @@ TEST(TaskSettings, StrictErrorsNameFileAndKey) {
               "joint_positions");
   expectError(std::regex_replace(good, std::regex("scaling: 1.0e-3"), "scaling: -1"), "scaling");
   expectError(std::regex_replace(good, std::regex("mu: 0.1"), "mu: abc"), "mu");
+  expectError(std::regex_replace(good, std::regex("delta: 5.0"), "delta: 0"), "delta");
+  expectError(std::regex_replace(good, std::regex("recentering: true"), "recentering: maybe"),
+              "recentering");
   expectError(std::regex_replace(good, std::regex("curvature: gauss_newton"), "curvature: newton"),
               "curvature");
   expectError(std::regex_replace(good, std::regex("position: true"), "position: maybe"),

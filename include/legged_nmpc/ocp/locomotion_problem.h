@@ -17,8 +17,9 @@
 ///  * Equalities (eq. 8): foot_constraints.h, from the contact flags of interval k, at node k
 ///    with the swing z-velocity and z-position references at t_k (of the swing containing the
 ///    interval) and the position error gain k_p of settings.swing.position_error_gain.
-///  * Barriers (eq. 16, 17): soft_constraints.h, weighted by Δt_k like the running cost. The
-///    terminal node has no barrier and no equality (eq. 7 only).
+///  * Barriers (eq. 16, 17): soft_constraints.h, weighted by Δt_k like the running cost, and
+///    recentered about s^REF_k, u^REF_k if settings.barrier_recentering. The terminal node has
+///    no barrier and no equality (eq. 7 only).
 ///
 /// Lifecycle: construct (allocates everything) → setup() per MPC update (allocation-free) → the
 /// ShootingProblem calls (allocation-free, thread-safe with one workspace per thread).
@@ -100,7 +101,8 @@ class LocomotionProblem : public ShootingProblem {
         setup_dynamics_(params_, kind_),
         cost_(settings.weights, nominalLegJacobians(model, legs)),
         soft_(jointLimitsOf(model), settings.joint_limits.position, settings.joint_limits.velocity,
-              settings.friction_cone, settings.barrier, settings.friction_cone_curvature),
+              settings.friction_cone, settings.barrier, settings.friction_cone_curvature,
+              settings.barrier_recentering),
         references_(setup_dynamics_.mass(), legs.nominal_base_height,
                     legs.default_joint_positions, settings.commands),
         swing_(settings.swing),
@@ -227,8 +229,8 @@ class LocomotionProblem : public ShootingProblem {
     stage->r.setZero();
     cost_.addStateQuadratic(dt, ws.s, s_ref_[k], stage->Q, stage->q);
     cost_.addInputQuadratic(dt, ws.u, u_ref_[k], stage->R, stage->r);
-    double penalty = soft_.addStateQuadratic(dt, ws.s, stage->Q, stage->q);
-    penalty += soft_.addInputQuadratic(dt, ws.u, contacts, stage->R, stage->r);
+    double penalty = soft_.addStateQuadratic(dt, ws.s, s_ref_[k], stage->Q, stage->q);
+    penalty += soft_.addInputQuadratic(dt, ws.u, u_ref_[k], contacts, stage->R, stage->r);
     value->cost = dt * (cost_.value(ws.s, s_ref_[k], ws.u, u_ref_[k]) + penalty);
 
     value->dynamics_defect_sq = stage->b.squaredNorm();
@@ -256,7 +258,8 @@ class LocomotionProblem : public ShootingProblem {
     ws.rk4.step(adapter, ws.s, ws.u, dt, &ws.s_pred);
     value->dynamics_defect_sq = (ws.s_pred - ws.s_next).squaredNorm();
     value->cost = dt * (cost_.value(ws.s, s_ref_[k], ws.u, u_ref_[k]) +
-                        soft_.stateValue(ws.s) + soft_.inputValue(ws.u, contacts));
+                        soft_.stateValue(ws.s, s_ref_[k]) +
+                        soft_.inputValue(ws.u, u_ref_[k], contacts));
     const int nc = FootConstraints::evaluate(ws.dynamics, ws.s, ws.u, contacts, swing_ref_[k],
                                              settings_.swing.position_error_gain, &ws.h);
     value->equality_sq = ws.h.head(nc).squaredNorm();

@@ -11,6 +11,20 @@
 ///
 /// Like the tracking cost, the penalties of interval k are weighted by its duration Δt_k (the
 /// caller passes the weight). Allocation-free.
+///
+/// Gradient recentering (optional, on in config/anymal_c/task.yaml). A barrier has a non-zero
+/// gradient everywhere inside its constraint, so it moves the optimum away from the reference
+/// even when the reference is strictly feasible. For the friction cone of a stance foot at the
+/// reference force m·g/n the slope is ≈ −μ/f_z per foot: against the force weight R = 1e-3 it
+/// asks for ~0.8 N more per foot, which gravity forbids, so a standing plan drifts up and down
+/// and its joints move (paper §4.1.2 reports the same non-zero knee velocities). The recentered
+/// penalty subtracts the barrier's tangent at the reference z_ref (Wills & Heath 2004; Feller &
+/// Ebenbauer 2017):
+///   P_c(z) = P(z) − P(z_ref) − ∇P(z_ref)ᵀ (z − z_ref),
+/// same curvature, zero value and zero gradient at the reference, and P_c ≥ 0 (P is convex), so
+/// a feasible reference is a stationary point of cost + barriers again. The reference of the
+/// state terms is s_ref (its joint positions), of the input terms u_ref (the forces of the
+/// contact pattern and the joint velocities), i.e. the tracking cost's references.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -34,16 +48,23 @@ struct JointLimits {
 /// Barrier penalties of one stage (file comment).
 class SoftConstraints {
  public:
-  /// @p use_position_limits / @p use_velocity_limits switch the joint-limit terms on.
+  /// @p use_position_limits / @p use_velocity_limits switch the joint-limit terms on;
+  /// @p recenter selects gradient recentering about the references (file comment) in the
+  /// overloads that take a reference.
   SoftConstraints(const JointLimits& limits, bool use_position_limits, bool use_velocity_limits,
                   const FrictionConeSettings& cone, const RelaxedBarrierSettings& barrier,
-                  BarrierCurvature cone_curvature = BarrierCurvature::kGaussNewton)
+                  BarrierCurvature cone_curvature = BarrierCurvature::kGaussNewton,
+                  bool recenter = false)
       : limits_(limits),
         use_position_(use_position_limits),
         use_velocity_(use_velocity_limits),
         cone_(cone, barrier),
         barrier_(barrier),
-        cone_curvature_(cone_curvature) {}
+        cone_curvature_(cone_curvature),
+        recenter_(recenter) {}
+
+  /// Whether the reference overloads recenter.
+  bool recentered() const { return recenter_; }
 
   /// Penalty of the state terms (joint position limits).
   double stateValue(const StateVector& s) const {
@@ -132,6 +153,82 @@ class SoftConstraints {
     return value;
   }
 
+  /// Gradient of the state terms at @p s (24) into @p g.
+  void stateGradient(const StateVector& s, StateVector* g) const {
+    g->setZero();
+    if (!use_position_) return;
+    for (int j = 0; j < kNumJoints; ++j) {
+      const int i = state_index::kJointPositions + j;
+      if (std::isfinite(limits_.position_lower(j))) {
+        (*g)(i) += barrier_.derivative(s(i) - limits_.position_lower(j));
+      }
+      if (std::isfinite(limits_.position_upper(j))) {
+        (*g)(i) -= barrier_.derivative(limits_.position_upper(j) - s(i));
+      }
+    }
+  }
+
+  /// Gradient of the input terms at @p u (24) for @p contacts into @p g.
+  void inputGradient(const InputVector& u, ContactFlags contacts, InputVector* g) const {
+    g->setZero();
+    for (int leg = 0; leg < kNumLegs; ++leg) {
+      if (!contacts.inContact(leg)) continue;
+      const int o = input_index::contactForce(leg);
+      g->segment<3>(o) = cone_.barrierModel(u.segment<3>(o)).gradient;
+    }
+    if (use_velocity_) {
+      for (int j = 0; j < kNumJoints; ++j) {
+        const int i = input_index::kJointVelocities + j;
+        const double lim = limits_.velocity(j);
+        if (!std::isfinite(lim)) continue;
+        (*g)(i) = barrier_.derivative(u(i) + lim) - barrier_.derivative(lim - u(i));
+      }
+    }
+  }
+
+  // ---------------------------------------------------------------- with a reference
+  // Recentered about the reference if recentered(), else the plain penalties above.
+
+  /// Penalty of the state terms at @p s, recentered about @p s_ref.
+  double stateValue(const StateVector& s, const StateVector& s_ref) const {
+    if (!recenter_) return stateValue(s);
+    StateVector g_ref;
+    stateGradient(s_ref, &g_ref);
+    return stateValue(s) - stateValue(s_ref) - g_ref.dot(s - s_ref);
+  }
+
+  /// Penalty of the input terms at @p u, recentered about @p u_ref.
+  double inputValue(const InputVector& u, const InputVector& u_ref, ContactFlags contacts) const {
+    if (!recenter_) return inputValue(u, contacts);
+    InputVector g_ref;
+    inputGradient(u_ref, contacts, &g_ref);
+    return inputValue(u, contacts) - inputValue(u_ref, contacts) - g_ref.dot(u - u_ref);
+  }
+
+  /// addStateQuadratic recentered about @p s_ref (same Hessian); returns the unweighted value.
+  template <typename MatQ, typename VecQ>
+  double addStateQuadratic(double weight, const StateVector& s, const StateVector& s_ref,
+                           MatQ& Q, VecQ& q) const {
+    double value = addStateQuadratic(weight, s, Q, q);
+    if (!recenter_) return value;
+    StateVector g_ref;
+    stateGradient(s_ref, &g_ref);
+    q.noalias() -= weight * g_ref;
+    return value - stateValue(s_ref) - g_ref.dot(s - s_ref);
+  }
+
+  /// addInputQuadratic recentered about @p u_ref (same Hessian); returns the unweighted value.
+  template <typename MatR, typename VecR>
+  double addInputQuadratic(double weight, const InputVector& u, const InputVector& u_ref,
+                           ContactFlags contacts, MatR& R, VecR& r) const {
+    double value = addInputQuadratic(weight, u, contacts, R, r);
+    if (!recenter_) return value;
+    InputVector g_ref;
+    inputGradient(u_ref, contacts, &g_ref);
+    r.noalias() -= weight * g_ref;
+    return value - inputValue(u_ref, contacts) - g_ref.dot(u - u_ref);
+  }
+
   /// Smallest friction-cone margin μ_c f_z − sqrt(f_x² + f_y² + ε) over the stance feet (N);
   /// +inf if no foot is in contact.
   double frictionMargin(const InputVector& u, ContactFlags contacts) const {
@@ -156,6 +253,7 @@ class SoftConstraints {
   FrictionCone cone_;
   RelaxedBarrier barrier_;
   BarrierCurvature cone_curvature_;
+  bool recenter_;
 };
 
 }  // namespace legged_nmpc

@@ -59,6 +59,9 @@ struct TaskSettings {
   CentroidalModelKind centroidal_model = CentroidalModelKind::kSingleRigidBody;
   TrackingWeights weights;
   RelaxedBarrierSettings barrier;        ///< μ = 0.1, δ = 5.0 (all soft constraints)
+  /// Recenter every barrier about the tracking references (soft_constraints.h: a feasible
+  /// reference stays a stationary point; the plain barrier pushes the stance forces up).
+  bool barrier_recentering = true;
   FrictionConeSettings friction_cone;    ///< μ_c = 0.5, ε = 25 N²
   BarrierCurvature friction_cone_curvature = BarrierCurvature::kGaussNewton;  ///< eq. 23
   JointLimitSettings joint_limits;
