@@ -138,10 +138,10 @@ TEST_P(LocomotionPlanTest, StanceIdealGuessConvergesInTwoIterations) {
   EXPECT_TRUE(allFinite(s.ideal));
 }
 
-// KNOWN FAILURE, kept at the issue's bar and not loosened: measured 123.5-132.2 N per foot (+-3.4%) and 1.1-1.2 N tangential: this URDF's CoM is 9 mm behind the centre of the feet, so static balance itself needs about +-2.4%.
-// Disabled so that the suite that gates every landing stays meaningful; run it with
-// --gtest_also_run_disabled_tests. Tracked as open in issue 4.
-TEST_P(LocomotionPlanTest, DISABLED_StanceIdealGuessForcesAreQuarterWeight) {
+// Needs a standing posture whose CoM is above the centroid of the feet (robot.yaml,
+// model/standing_posture.h): at the reference toolbox's posture this URDF's CoM is 9 mm behind
+// it and the plan shifts ±3.4 % of the weight between front and hind feet.
+TEST_P(LocomotionPlanTest, StanceIdealGuessForcesAreQuarterWeight) {
   const Solves& s = solves(GetParam());
   const double quarter = s.stance->mass() * 9.81 / 4.0;
   EXPECT_NEAR(s.ideal_summary.min_normal_force, quarter, 0.01 * quarter);
@@ -149,10 +149,11 @@ TEST_P(LocomotionPlanTest, DISABLED_StanceIdealGuessForcesAreQuarterWeight) {
   EXPECT_LT(s.ideal_summary.max_tangential_force, 1.0);
 }
 
-// KNOWN FAILURE, kept at the issue's bar and not loosened: measured 0.09 rad/s at the last nodes (the terminal cost pulls the joints), stance foot speed < 1e-6 holds.
-// Disabled so that the suite that gates every landing stays meaningful; run it with
-// --gtest_also_run_disabled_tests. Tracked as open in issue 4.
-TEST_P(LocomotionPlanTest, DISABLED_StanceIdealGuessJointsStayStill) {
+// Needs the balanced posture and the barrier recentering (soft_constraints.h): with the plain
+// barrier the friction cone pushes every stance force up by ~μ/f_z, which gravity forbids, and
+// the plan bobs with joint velocities up to 5e-3 rad/s, largest in the last interval where the
+// (unweighted) terminal cost is cheapest to reach.
+TEST_P(LocomotionPlanTest, StanceIdealGuessJointsStayStill) {
   const Solves& s = solves(GetParam());
   EXPECT_LT(s.ideal_summary.max_joint_velocity, 1e-3);
   EXPECT_LE(s.ideal_summary.max_stance_foot_speed, 1e-6);
@@ -164,7 +165,14 @@ TEST_P(LocomotionPlanTest, StanceZeroGuessConverges) {
   EXPECT_TRUE(allFinite(s.zero));
 }
 
-// KNOWN FAILURE, kept at the issue's bar and not loosened: measured kMaxIterations after 50 iterations with theta falling steadily (25.9 -> 0.05), no NaN.
+// KNOWN FAILURE, kept at the issue's bar and not loosened: measured kMaxIterations after 50
+// iterations, no NaN. Every step is a constraint step of Algorithm 1 (theta > theta_max) with
+// alpha 0.03-0.5 and theta falls monotonically (25.9 -> 0.17, srbd and full): progress,
+// not a failing line search. Continued to 300 iterations (srbd) it gets below theta_max after
+// ~90 and then takes mixed steps (alpha 0.008-0.125, theta 5e-3..1e-2) with the cost creeping
+// down (6.7e3 -> 6.3e3) on a contorted plan (roll -0.7 rad, base 0.26 m high): Algorithm 1
+// accepts any decrease of cost or theta and keeps no filter memory, so it neither converges
+// nor rejects a step.
 // Disabled so that the suite that gates every landing stays meaningful; run it with
 // --gtest_also_run_disabled_tests. Tracked as open in issue 4.
 TEST_P(LocomotionPlanTest, DISABLED_StanceAllOnesGuessConvergesOrFailsTheLineSearch) {
@@ -195,7 +203,12 @@ TEST_P(LocomotionPlanTest, DISABLED_TrotPlanSwingForcesAreExactlyZero) {
   EXPECT_EQ(solves(GetParam()).trot_summary.max_swing_force, 0.0);
 }
 
-// KNOWN FAILURE, kept at the issue's bar and not loosened: measured 4 iterations after a one-node shift (Gauss-Newton contracts ~3.5x per iteration here).
+// KNOWN FAILURE, kept at the issue's bar and not loosened: measured 5 iterations after a
+// one-node shift (srbd and full). The shifted guess is not the new optimum: the horizon end
+// moves into a new part of the trot, the reference is re-anchored at x_1, the segment after
+// the last switch is re-spaced, and the swings of the new problem land on the ground measured
+// at x_1 (0.2 mm off, 4e-3 m/s of swing residual with k_p = 20). The first step has RMS 0.37,
+// and Gauss-Newton then contracts ~3x per iteration (0.028, 0.0072, 0.0026, 0.0010).
 // Disabled so that the suite that gates every landing stays meaningful; run it with
 // --gtest_also_run_disabled_tests. Tracked as open in issue 4.
 TEST_P(LocomotionPlanTest, DISABLED_TrotWarmStartTakesAtMostTwoIterations) {
