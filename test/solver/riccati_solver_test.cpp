@@ -6,6 +6,7 @@
 
 #include <limits>
 #include <random>
+#include <thread>
 
 #include "allocation_counter.h"
 #include "legged_nmpc/solver/random_lq_problem.h"
@@ -423,6 +424,42 @@ TEST(RiccatiSolver, GainsCanBeSkippedWithoutChangingTheStep) {
 }
 
 // The phases called one by one give the same result as solve().
+// Projection split over two threads, each with its own scratch (as the SQP runs it), gives
+// bit-identical results to solve().
+TEST(RiccatiSolver, PerStageProjectionOnTwoThreadsMatchesSolve) {
+  LqProblem problem = makeTrotShapedLqProblem(21);
+  RiccatiSolver reference(problem.dimensions()), split(problem.dimensions());
+  LqSolution a(problem.dimensions()), b(problem.dimensions());
+  ASSERT_EQ(reference.solve(problem, &a), QpStatus::kSuccess);
+  ASSERT_EQ(split.checkDimensions(problem), QpStatus::kSuccess);
+  std::vector<QpStatus> status(static_cast<std::size_t>(problem.horizon()), QpStatus::kSuccess);
+  auto work = [&](int first) {
+    ProjectionScratch scratch = split.makeProjectionScratch();
+    for (int k = first; k < problem.horizon(); k += 2) {
+      status[static_cast<std::size_t>(k)] = split.projectStage(problem, k, scratch);
+    }
+  };
+  std::thread t0(work, 0), t1(work, 1);
+  t0.join();
+  t1.join();
+  for (QpStatus s : status) EXPECT_EQ(s, QpStatus::kSuccess);
+  ASSERT_EQ(split.riccatiRecursion(problem, &b), QpStatus::kSuccess);
+  ASSERT_EQ(split.recoverSolution(problem, &b), QpStatus::kSuccess);
+  for (int k = 0; k < problem.horizon(); ++k) {
+    EXPECT_EQ(a.du[k], b.du[k]) << k;
+    EXPECT_EQ(a.K[k], b.K[k]) << k;
+    EXPECT_EQ(a.nu[k], b.nu[k]) << k;
+  }
+  EXPECT_EQ(a.dx.back(), b.dx.back());
+  // A rank-deficient stage is reported through reportProjectionFailure.
+  problem.stage(5).D().row(1) = problem.stage(5).D().row(0);
+  ProjectionScratch scratch = split.makeProjectionScratch();
+  const QpStatus s = split.projectStage(problem, 5, scratch);
+  EXPECT_EQ(s, QpStatus::kRankDeficientConstraints);
+  EXPECT_EQ(split.reportProjectionFailure(s, 5), QpStatus::kRankDeficientConstraints);
+  EXPECT_EQ(split.info().failed_stage, 5);
+}
+
 TEST(RiccatiSolver, PhasesComposeToSolve) {
   LqProblem problem = makeTrotShapedLqProblem(12);
   RiccatiSolver solver(problem.dimensions());

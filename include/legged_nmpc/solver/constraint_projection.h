@@ -155,21 +155,23 @@ class ConstraintProjection {
                                 double rank_tolerance = kDefaultRankTolerance)
       : dims_((dims.validate(), dims)),
         rank_tolerance_(rank_tolerance),
-        scratch_(maxOf(dims.nx), maxOf(dims.nx), maxOf(dims.nu),
-                 std::min(maxOf(dims.nc_max), maxOf(dims.nu))) {
+        scratch_(makeScratch()) {
     for (int k = 0; k < dims.horizon(); ++k) {
       stages_.emplace_back(dims.nx[k], dims.nx[k + 1], dims.nu[k], dims.nc_max[k]);
     }
   }
 
-  /// Projects stage @p k of @p problem into projected(k). Not thread-safe (one shared scratch:
-  /// project stages of one ConstraintProjection from one thread at a time). Returns kSuccess,
+  /// Projects stage @p k of @p problem into projected(k) using the projection's own scratch
+  /// (not thread-safe; see the overload with a caller's scratch). Returns kSuccess,
   /// kRankDeficientConstraints (nc_k > nu_k or D_k rank deficient) or kNumericalFailure
   /// (non-finite D; other non-finite data propagates to the outputs, see file comment).
   /// Allocation-free.
-  QpStatus projectStage(const LqStage& stage, int k) {
+  QpStatus projectStage(const LqStage& stage, int k) { return projectStage(stage, k, scratch_); }
+
+  /// The same with a caller-owned @p sc (from makeScratch()): calls for distinct stages k with
+  /// distinct scratch objects may run concurrently (each writes only projected(k) and @p sc).
+  QpStatus projectStage(const LqStage& stage, int k, ProjectionScratch& sc) {
     ProjectedStage& ps = stages_[static_cast<std::size_t>(k)];
-    ProjectionScratch& sc = scratch_;
     const int nx = ps.nx, nu = ps.nu;
     const int nc = stage.numConstraints();
     if (nc > nu) return QpStatus::kRankDeficientConstraints;
@@ -311,6 +313,12 @@ class ConstraintProjection {
     // c~ = 1/2 khat^T Rhat11 khat + rhat1^T khat = 1/2 khat^T (Rk_r + rhat1).
     ps.c = 0.5 * (khat.dot(Rk_r) + c_lin);
     return QpStatus::kSuccess;
+  }
+
+  /// A scratch sized for every stage of this projection (allocates; one per thread).
+  ProjectionScratch makeScratch() const {
+    return ProjectionScratch(maxOf(dims_.nx), maxOf(dims_.nx), maxOf(dims_.nu),
+                             std::min(maxOf(dims_.nc_max), maxOf(dims_.nu)));
   }
 
   /// Projects all stages; on failure returns the status and sets failedStage().

@@ -114,6 +114,24 @@ class RiccatiSolver {
     return QpStatus::kSuccess;
   }
 
+  /// Phase 1 split for callers that project inside their own parallel loop: checkDimensions()
+  /// once, then projectStage(problem, k, scratch) for every stage (concurrently for distinct k,
+  /// one ProjectionScratch per thread from makeProjectionScratch()), then, if a stage failed,
+  /// reportProjectionFailure(status, k) for the first one; otherwise riccatiRecursion().
+  QpStatus checkDimensions(const LqProblem& problem) {
+    info_ = RiccatiInfo{};
+    if (!dimensionsMatch(problem)) return fail(QpStatus::kInvalidDimensions, -1);
+    return QpStatus::kSuccess;
+  }
+  /// Projects stage @p k (see checkDimensions()). Allocation-free.
+  QpStatus projectStage(const LqProblem& problem, int k, ProjectionScratch& scratch) {
+    return projection_.projectStage(problem.stage(k), k, scratch);
+  }
+  /// A projection scratch for projectStage() (allocates).
+  ProjectionScratch makeProjectionScratch() const { return projection_.makeScratch(); }
+  /// Records a failed per-stage projection in info() and returns @p status.
+  QpStatus reportProjectionFailure(QpStatus status, int k) { return fail(status, k); }
+
   /// Phase 2 (after projectConstraints): backward and forward Riccati passes on the projected
   /// problem. Writes solution->P, p, value_constant and dx.
   QpStatus riccatiRecursion(const LqProblem& problem, LqSolution* solution) {
