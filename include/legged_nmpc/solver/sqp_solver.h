@@ -7,7 +7,8 @@
 ///   1. LQ approximation of every stage (parallel over nodes, one ShootingWorkspace per thread),
 ///      with δx_0 = x̂ − x_0: the initial state enters as a constraint of the QP, it is not
 ///      overwritten, so a full step (α = 1) makes x_0 = x̂ and a partial one moves it there.
-///   2. QP: equality projection (eqs. 24-25) + Riccati recursion + back-substitution
+///   2. QP: equality projection (eqs. 24-25, parallel over stages) + Riccati recursion +
+///      back-substitution
 ///      (RiccatiSolver's three phases, timed separately).
 ///   3. Filter line search, Algorithm 1 (filter_line_search.h), on the merit
 ///        φ(x, u) = Σ_{k<N} l_k(x_k, u_k) + l_N(x_N),
@@ -78,6 +79,7 @@ class SqpSolver {
         solution_(dims_),
         pool_(settings.num_threads) {
     for (int t = 0; t < settings_.num_threads; ++t) {
+      projection_scratch_.push_back(qp_.makeProjectionScratch());
       workspaces_.push_back(problem_.makeWorkspace());
       if (workspaces_.back() == nullptr) {
         throw std::invalid_argument("SqpSolver: problem.makeWorkspace() returned null");
@@ -95,6 +97,7 @@ class SqpSolver {
     evaluation_.resize(static_cast<std::size_t>(n_ + 1));
     evaluation_trial_.resize(static_cast<std::size_t>(n_ + 1));
     ok_.assign(static_cast<std::size_t>(n_ + 1), 0);
+    projection_status_.assign(static_cast<std::size_t>(n_), QpStatus::kSuccess);
     dt_.assign(static_cast<std::size_t>(n_), 0.0);
     result_.time.assign(static_cast<std::size_t>(n_ + 1), 0.0);
     result_.x = x_;
@@ -162,7 +165,7 @@ class SqpSolver {
       // computed in the last allowed iteration, or afterwards if the solve ends earlier.
       gains_computed_ = settings_.use_feedback_policy && iteration + 1 == settings_.max_iterations;
       qp_.setComputeFeedbackGains(gains_computed_);
-      QpStatus qp = qp_.projectConstraints(lq_);
+      QpStatus qp = project();
       const auto t2 = Clock::now();
       if (qp == QpStatus::kSuccess) {
         qp = qp_.riccatiRecursion(lq_, &solution_);
@@ -291,6 +294,23 @@ class SqpSolver {
     bool ok = true;
     for (const char c : ok_) ok = ok && c != 0;
     return ok;
+  }
+
+  // Equality projection of every stage, parallel over stages (one scratch per thread).
+  QpStatus project() {
+    QpStatus s = qp_.checkDimensions(lq_);
+    if (s != QpStatus::kSuccess) return s;
+    pool_.parallelFor(n_, [this](int begin, int end, int thread) {
+      ProjectionScratch& scratch = projection_scratch_[static_cast<std::size_t>(thread)];
+      for (int k = begin; k < end; ++k) {
+        projection_status_[static_cast<std::size_t>(k)] = qp_.projectStage(lq_, k, scratch);
+      }
+    });
+    for (int k = 0; k < n_; ++k) {
+      const QpStatus sk = projection_status_[static_cast<std::size_t>(k)];
+      if (sk != QpStatus::kSuccess) return qp_.reportProjectionFailure(sk, k);
+    }
+    return QpStatus::kSuccess;
   }
 
   // LQ approximation of all stages around (x_, u_) into lq_; merit of the iterate.
@@ -439,6 +459,8 @@ class SqpSolver {
   RiccatiSolver qp_;
   LqSolution solution_;
   ThreadPool pool_;
+  std::vector<ProjectionScratch> projection_scratch_;  // one per thread
+  std::vector<QpStatus> projection_status_;            // per stage, of the last project()
   std::vector<std::unique_ptr<ShootingWorkspace>> workspaces_;
 
   std::vector<Eigen::VectorXd> x_, u_;              // current iterate
