@@ -46,7 +46,7 @@ TEST(LegFrames, LoadsTheAnymalConfig) {
   EXPECT_EQ(legs.numJoints(), 12);
   EXPECT_EQ(legs.jointNames()[4], "RF_HFE");
   EXPECT_EQ(legs.default_joint_positions.size(), 12);
-  EXPECT_DOUBLE_EQ(legs.default_joint_positions(8), 0.8485764032);
+  EXPECT_DOUBLE_EQ(legs.default_joint_positions(8), 0.8419441008);
   EXPECT_DOUBLE_EQ(legs.nominal_base_height, 0.575);
   // `urdf:` is relative to the yaml file.
   EXPECT_TRUE(std::filesystem::equivalent(

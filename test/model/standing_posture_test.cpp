@@ -9,6 +9,9 @@
 #include <cstdio>
 #include <string>
 
+#include <urdf_parser/urdf_parser.h>
+
+#include "legged_nmpc/model/kinematics.h"
 #include "legged_nmpc/model/leg_frames.h"
 #include "legged_nmpc/model/robot_model.h"
 
@@ -24,6 +27,35 @@ const LegFrames& anymalLegs() {
 const RobotModel& anymal() {
   static const RobotModel model = loadRobotModel(anymalLegs().urdf_path, anymalLegs());
   return model;
+}
+
+// Centre of the LF foot's collision sphere in its foot frame, from the URDF (the MJCF's foot geoms
+// are the same spheres); the same for every leg.
+Eigen::Vector3d footSphereCentre() {
+  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDFFile(anymalLegs().urdf_path);
+  const urdf::LinkConstSharedPtr foot = urdf->getLink("LF_FOOT");
+  const urdf::Vector3& p = foot->collision->origin.position;
+  return Eigen::Vector3d(p.x, p.y, p.z);
+}
+
+BalancedPostureSettings withSpheres() {
+  BalancedPostureSettings s;
+  s.p_FS = footSphereCentre();
+  return s;
+}
+
+// Heights of the four contact-sphere centres at @p q_joints.
+std::vector<double> sphereHeights(const Eigen::VectorXd& q_joints) {
+  RobotData data(anymal());
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(anymal().nq());
+  q(2) = anymalLegs().nominal_base_height;
+  q.tail(12) = q_joints;
+  forwardKinematics(anymal(), data, q);
+  std::vector<double> z;
+  for (int leg = 0; leg < 4; ++leg) {
+    z.push_back(contactSphereCentre(anymal(), data, leg, footSphereCentre()).z());
+  }
+  return z;
 }
 
 // The reference toolbox's default joint state (shared/reference/ocs2_defaults.md), LF, RF, LH,
@@ -90,21 +122,49 @@ TEST(StandingPosture, AnAlreadyBalancedPostureIsAFixedPoint) {
   EXPECT_LT(std::abs(twice.foot_shift) + std::abs(twice.lateral_foot_shift), 1e-8);
 }
 
+TEST(StandingPosture, WithContactSpheresTheSpheresAndTheFeetStayLevel) {
+  // A posture with only the foot frames level lifts ANYmal's front spheres 0.2 mm off the floor
+  // (the sphere centre sits 22.5 mm up the shank, and front and hind shanks no longer tilt by
+  // the same angle), so a simulation started from it rocks. With the spheres the lateral foot
+  // positions are free and only the longitudinal offset is removed.
+  const double h = anymalLegs().nominal_base_height;
+  const Eigen::VectorXd start = ocs2DefaultJoints();
+  ASSERT_FALSE(footSphereCentre().isZero());
+  const std::vector<double> z_before = sphereHeights(start);
+  const BalancedPosture frames_only = balancedStandingPosture(anymal(), start, h);
+  const std::vector<double> z_frames = sphereHeights(frames_only.joints);
+  EXPECT_GT(std::abs(z_frames[0] - z_frames[2]), 1e-4);
+  const BalancedPosture b = balancedStandingPosture(anymal(), start, h, withSpheres());
+  const std::vector<double> z = sphereHeights(b.joints);
+  const StandingBalance before = standingBalance(anymal(), start, h);
+  for (int leg = 0; leg < 4; ++leg) {
+    EXPECT_NEAR(z[leg], z_before[leg], 1e-10) << "leg " << leg;
+    EXPECT_NEAR(b.balance.p_WF[leg].z(), before.p_WF[leg].z(), 1e-10) << "leg " << leg;
+    EXPECT_NEAR(b.balance.p_WF[leg].x() - before.p_WF[leg].x(), b.foot_shift, 1e-10);
+  }
+  EXPECT_LT(std::abs(b.balance.comOffset().x()), 1e-9);
+  EXPECT_LT(std::abs(b.balance.comOffset().y()), 1e-3);
+  EXPECT_EQ(b.lateral_foot_shift, 0.0);
+}
+
 TEST(StandingPosture, TheConfigPostureIsTheBalancedOne) {
   const LegFrames& legs = anymalLegs();
-  const BalancedPosture balanced =
-      balancedStandingPosture(anymal(), ocs2DefaultJoints(), legs.nominal_base_height);
+  const BalancedPosture balanced = balancedStandingPosture(
+      anymal(), ocs2DefaultJoints(), legs.nominal_base_height, withSpheres());
   const Eigen::VectorXd delta = legs.default_joint_positions - balanced.joints;
   // robot.yaml keeps 10 decimals: enough for every foot to sit at the same height to 1e-10 m.
   EXPECT_LT(delta.cwiseAbs().maxCoeff(), 1e-9)
       << "config/anymal_c/robot.yaml default_joint_positions should be\n  "
-      << yamlList(balanced.joints) << "\n(feet moved by (" << balanced.foot_shift << ", "
-      << balanced.lateral_foot_shift << ") m; departure from ocs2_defaults.md "
-      << (balanced.joints - ocs2DefaultJoints()).transpose() << " rad)";
+      << yamlList(balanced.joints) << "\n(feet moved by " << balanced.foot_shift
+      << " m; departure from ocs2_defaults.md "
+      << (balanced.joints - ocs2DefaultJoints()).transpose() << " rad; CoM offset "
+      << balanced.balance.comOffset().transpose() << " m)";
   const StandingBalance b = standingBalance(anymal(), legs.default_joint_positions,
                                             legs.nominal_base_height);
-  EXPECT_LT(b.comOffset().cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT(std::abs(b.comOffset().x()), 1e-9);
   for (int leg = 1; leg < 4; ++leg) EXPECT_NEAR(b.p_WF[leg].z(), b.p_WF[0].z(), 1e-9);
+  const std::vector<double> z = sphereHeights(legs.default_joint_positions);
+  for (int leg = 1; leg < 4; ++leg) EXPECT_NEAR(z[leg], z[0], 1e-9);
 }
 
 TEST(StandingPosture, RejectsWrongSizes) {

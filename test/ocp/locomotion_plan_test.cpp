@@ -152,7 +152,8 @@ TEST_P(LocomotionPlanTest, StanceIdealGuessForcesAreQuarterWeight) {
 // Needs the balanced posture and the barrier recentering (soft_constraints.h): with the plain
 // barrier the friction cone pushes every stance force up by ~μ/f_z, which gravity forbids, and
 // the plan bobs with joint velocities up to 5e-3 rad/s, largest in the last interval where the
-// (unweighted) terminal cost is cheapest to reach.
+// (unweighted) terminal cost is cheapest to reach. What is left (~7e-4 rad/s) comes from the
+// URDF's CoM being 0.09 mm right of the symmetry plane (robot.yaml keeps the posture symmetric).
 TEST_P(LocomotionPlanTest, StanceIdealGuessJointsStayStill) {
   const Solves& s = solves(GetParam());
   EXPECT_LT(s.ideal_summary.max_joint_velocity, 1e-3);
@@ -167,12 +168,12 @@ TEST_P(LocomotionPlanTest, StanceZeroGuessConverges) {
 
 // KNOWN FAILURE, kept at the issue's bar and not loosened: measured kMaxIterations after 50
 // iterations, no NaN. Every step is a constraint step of Algorithm 1 (theta > theta_max) with
-// alpha 0.03-0.5 and theta falls monotonically (25.9 -> 0.17, srbd and full): progress,
-// not a failing line search. Continued to 300 iterations (srbd) it gets below theta_max after
-// ~90 and then takes mixed steps (alpha 0.008-0.125, theta 5e-3..1e-2) with the cost creeping
-// down (6.7e3 -> 6.3e3) on a contorted plan (roll -0.7 rad, base 0.26 m high): Algorithm 1
-// accepts any decrease of cost or theta and keeps no filter memory, so it neither converges
-// nor rejects a step.
+// alpha 0.03-0.5 and theta falls monotonically (25.8 -> 0.26 srbd, -> 0.09 full): progress,
+// not a failing line search. Continued (srbd), it keeps taking constraint steps (alpha at times
+// down to 1e-3) until theta < theta_max after ~650 iterations, then mixed steps that hold theta
+// just below theta_max while the cost falls (3.2e4 -> 1.4e4 at 1500) on a contorted plan (yaw
+// up to 3 rad): Algorithm 1 accepts any decrease of cost or theta and keeps no filter memory,
+// so from this guess it neither converges nor rejects a step.
 // Disabled so that the suite that gates every landing stays meaningful; run it with
 // --gtest_also_run_disabled_tests. Tracked as open in issue 4.
 TEST_P(LocomotionPlanTest, DISABLED_StanceAllOnesGuessConvergesOrFailsTheLineSearch) {
