@@ -77,7 +77,7 @@ inline StandingBalance standingBalance(const RobotModel& model,
 
 /// Settings of balancedStandingPosture.
 struct BalancedPostureSettings {
-  double com_tolerance = 1e-9;  ///< stop when |x_CoM − x_centroid| is below this (m)
+  double com_tolerance = 1e-9;  ///< stop when the CoM offset removed is below this (m)
   double ik_tolerance = 1e-12;  ///< inverse kinematics: foot position error (m)
   int max_iterations = 50;      ///< per loop (Newton on d, Newton per leg)
   /// Centre of each foot's contact sphere in its foot frame (3, m), e.g. (0, 0, 0.0225) for
@@ -90,10 +90,10 @@ struct BalancedPostureSettings {
 
 /// Result of balancedStandingPosture.
 struct BalancedPosture {
-  Eigen::VectorXd joints;       ///< the balanced posture (nj, leg order, rad)
+  Eigen::VectorXd joints;           ///< the balanced posture (nj, leg order, rad)
   double foot_shift = 0.0;          ///< d_x: how far every foot moved along the base x axis (m)
   double lateral_foot_shift = 0.0;  ///< d_y: the same along the base y axis (m)
-  StandingBalance balance;      ///< CoM and feet at the balanced posture
+  StandingBalance balance;          ///< CoM and feet at the balanced posture
 };
 
 /// Foot and contact-sphere heights of one leg, the quantities legInverseKinematics matches.
