@@ -41,6 +41,13 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(LEGGED_NMPC_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"
+   AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12's own AVX-512 intrinsics (_mm512_extractf64x4_pd via _mm256_undefined_pd) trip
+  # -W(maybe-)uninitialized once inlined into Eigen's packet code: ~1000 false positives per
+  # build (GCC bug 105593, fixed in GCC 13). Our own targets only; consumers are unaffected.
+  add_compile_options(-Wno-maybe-uninitialized -Wno-uninitialized)
+endif()
 
 # ---------------------------------------------------------------------------------------------
 # Dependencies (all from Debian's packages, see scripts/deps.sh)

@@ -350,8 +350,9 @@ TEST_P(LocomotionProblemTest, SwingPositionFeedbackAndMeasuredGround) {
       if (problem.contactFlags(k).inContact(leg)) continue;
       const SwingPhase* swing = problem.swingPlanner().swingAt(leg, problem.timeGrid().midpoint(k));
       ASSERT_NE(swing, nullptr);
-      EXPECT_DOUBLE_EQ(problem.swingPositionReference(k)(leg), swing->height(tk));
-      EXPECT_DOUBLE_EQ(problem.swingVelocityReference(k)(leg), swing->velocity(tk));
+      // Same profile, evaluated in two places: equal up to FMA contraction (a few ULP).
+      EXPECT_NEAR(problem.swingPositionReference(k)(leg), swing->height(tk), 1e-15);
+      EXPECT_NEAR(problem.swingVelocityReference(k)(leg), swing->velocity(tk), 1e-14);
     }
   }
   // Node 0: RF is at the ground, its profile 0.1 s into the swing well above it.

@@ -235,10 +235,14 @@ class LocomotionProblem : public ShootingProblem {
 
     value->dynamics_defect_sq = stage->b.squaredNorm();
     value->equality_sq = stage->e().squaredNorm();
+    // NaN and Inf propagate through a sum: one vectorized sum per matrix checks them all at a
+    // fraction of the cost of Eigen's allFinite() (which was ~4 % of an SQP iteration). Finite
+    // entries whose sum overflows (~1e300) are rejected too, rightly for a QP.
+    const double sum = stage->A.sum() + stage->B.sum() + stage->S.sum() + stage->Q.sum() +
+                       stage->R.sum() + stage->q.sum() + stage->r.sum() + stage->C().sum() +
+                       stage->D().sum();
     return std::isfinite(value->cost) && std::isfinite(value->dynamics_defect_sq) &&
-           std::isfinite(value->equality_sq) && stage->A.allFinite() && stage->B.allFinite() &&
-           stage->Q.allFinite() && stage->R.allFinite() && stage->q.allFinite() &&
-           stage->r.allFinite() && stage->C().allFinite() && stage->D().allFinite();
+           std::isfinite(value->equality_sq) && std::isfinite(sum);
   }
 
   bool evaluateStage(int k, const Eigen::VectorXd& x_k, const Eigen::VectorXd& u_k,
