@@ -134,6 +134,115 @@ TEST(GaitSchedule, LaterRequestCancelsAPendingSwitch) {
   EXPECT_EQ(schedule.gaitAt(1.2)->name(), "stance");
 }
 
+// With a lead L the switch comes at the first cycle boundary at or after t_request + L.
+TEST(GaitSchedule, SwitchWithALeadTakesEffectAtTheFirstBoundaryAfterTheLead) {
+  GaitSchedule schedule(library(), "trot", 0.0, 0.3);
+  EXPECT_DOUBLE_EQ(schedule.min_lead_time(), 0.3);
+  EXPECT_DOUBLE_EQ(schedule.requestGait("pace", 0.5), 1.4);  // 0.8 → trot boundary 1.4
+  EXPECT_EQ(schedule.gaitAt(0.8)->name(), "trot");
+  EXPECT_EQ(schedule.gaitAt(1.39)->name(), "trot");
+  EXPECT_EQ(schedule.gaitAt(1.4)->name(), "pace");
+  EXPECT_EQ(schedule.contactFlagsAt(1.5), kLfLh);
+
+  GaitSchedule exact(library(), "trot", 0.0, 0.3);
+  EXPECT_DOUBLE_EQ(exact.requestGait("pace", 0.4), 0.7);  // t_request + L is a boundary
+  GaitSchedule just_after(library(), "trot", 0.0, 0.3);
+  EXPECT_DOUBLE_EQ(just_after.requestGait("pace", 0.41), 1.4);
+
+  // gait_tour's pace request: at a dynamic_walk boundary (cycle 1.0 s), so without a lead the
+  // switch came at the request and the plan had no notice; with 0.3 s it gets one full cycle.
+  GaitSchedule tour(library(), "dynamic_walk", 13.0, 0.3);
+  EXPECT_DOUBLE_EQ(tour.requestGait("pace", 17.0), 18.0);
+  GaitSchedule no_lead(library(), "dynamic_walk", 13.0);
+  EXPECT_DOUBLE_EQ(no_lead.requestGait("pace", 17.0), 17.0);
+
+  // From stance (cycle 0.5 s): a request at 0 starts the gait at 0.5, not at once.
+  GaitSchedule standing(library(), "stance", 0.0, 0.3);
+  EXPECT_DOUBLE_EQ(standing.requestGait("trot", 0.0), 0.5);
+  EXPECT_EQ(standing.contactFlagsAt(0.49), ContactFlags::stance());
+  EXPECT_EQ(standing.contactFlagsAt(0.5), kLfRh);
+}
+
+// The schedule before t_request + L is frozen: a pending switch inside the lead window stays,
+// and the new gait starts at a boundary of the gait that runs at t_request + L.
+TEST(GaitSchedule, ALeadFreezesTheSwitchesInsideItsWindow) {
+  GaitSchedule schedule(library(), "trot", 0.0, 0.3);
+  EXPECT_DOUBLE_EQ(schedule.requestGait("pace", 0.2), 0.7);
+  EXPECT_DOUBLE_EQ(schedule.requestGait("stance", 0.5), 1.3);  // pace at 0.7 kept; 0.7 + 0.6
+  EXPECT_EQ(schedule.gaitAt(0.69)->name(), "trot");
+  EXPECT_EQ(schedule.gaitAt(0.7)->name(), "pace");
+  EXPECT_EQ(schedule.gaitAt(1.29)->name(), "pace");
+  EXPECT_EQ(schedule.gaitAt(1.3)->name(), "stance");
+  // Requesting trot at 0.5: trot is the gait at 0.5 but pace runs at 0.8, so trot comes back
+  // at a pace boundary (and the stance switch at 1.3 is cancelled).
+  EXPECT_DOUBLE_EQ(schedule.requestGait("trot", 0.5), 1.3);
+  EXPECT_EQ(schedule.gaitAt(0.9)->name(), "pace");
+  EXPECT_EQ(schedule.gaitAt(1.3)->name(), "trot");
+}
+
+// Latest request wins for every switch at or after t_request + L, including one exactly there.
+TEST(GaitSchedule, ALaterRequestCancelsTheSwitchesAfterItsLead) {
+  GaitSchedule schedule(library(), "trot", 0.0, 0.3);
+  EXPECT_DOUBLE_EQ(schedule.requestGait("pace", 0.5), 1.4);
+  EXPECT_DOUBLE_EQ(schedule.requestGait("stance", 0.6), 1.4);  // replaces pace at 1.4
+  EXPECT_EQ(schedule.gaitAt(1.5)->name(), "stance");
+  EXPECT_DOUBLE_EQ(schedule.requestGait("trot", 0.7), 0.0);  // cancels stance: trot continues
+  EXPECT_EQ(schedule.gaitAt(1.5)->name(), "trot");
+  EXPECT_EQ(schedule.contactFlagsAt(1.5), kLfRh);
+
+  GaitSchedule exact(library(), "trot", 0.0, 0.3);
+  EXPECT_DOUBLE_EQ(exact.requestGait("pace", 0.4), 0.7);
+  EXPECT_DOUBLE_EQ(exact.requestGait("stance", 0.4), 0.7);  // the switch at t + L is replaced
+  EXPECT_EQ(exact.gaitAt(0.8)->name(), "stance");
+}
+
+// Repeating the request of a pending gait keeps its switch time: the request that scheduled
+// it came earlier, so its switch is the earlier one (it is not pushed back by the lead).
+TEST(GaitSchedule, ARepeatedRequestDoesNotPostponeItsSwitch) {
+  GaitSchedule schedule(library(), "stance", 0.0, 0.3);
+  EXPECT_DOUBLE_EQ(schedule.requestGait("trot", 1.0), 1.5);
+  EXPECT_DOUBLE_EQ(schedule.requestGait("trot", 1.3), 1.5);  // not 2.0 (stance boundary ≥ 1.6)
+  EXPECT_DOUBLE_EQ(schedule.requestGait("trot", 2.0), 1.5);  // running: its start time
+  EXPECT_EQ(schedule.contactFlagsAt(1.49), ContactFlags::stance());
+  EXPECT_EQ(schedule.contactFlagsAt(1.5), kLfRh);
+}
+
+// For every pair of gaits and random requests: no request changes the schedule before
+// t_request + L, and every switch it causes is at a boundary at least L after it.
+TEST(GaitSchedule, NoRequestChangesTheScheduleInsideItsLead) {
+  constexpr double kLead = 0.3;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> step(0.0, 0.8);
+  std::uniform_int_distribution<int> pick(0, library().size() - 1);
+  for (int trial = 0; trial < 200; ++trial) {
+    GaitSchedule schedule(library(), library().gaits()[pick(rng)].name(), 0.0, kLead);
+    double t_request = 0.0;
+    for (int r = 0; r < 6; ++r) {
+      t_request += step(rng);
+      const std::string& name = library().gaits()[pick(rng)].name();
+      const GaitSchedule before = schedule;
+      const double t_switch = schedule.requestGait(name, t_request);
+      for (double t = 0.0; t < t_request + kLead - 1e-6; t += 0.0037) {
+        ASSERT_EQ(schedule.contactFlagsAt(t), before.contactFlagsAt(t))
+            << "trial " << trial << " request " << name << " at " << t_request << " t = " << t;
+        ASSERT_EQ(schedule.gaitAt(t)->name(), before.gaitAt(t)->name()) << t;
+      }
+      ASSERT_EQ(schedule.gaitAt(t_switch)->name(), name);
+      const double t_earliest = t_request + kLead;
+      if (before.gaitAt(t_earliest)->name() == name) {  // already running then: no new switch
+        EXPECT_EQ(t_switch, before.gaitStartTime(t_earliest));
+      } else {
+        EXPECT_GE(t_switch, t_request + kLead - 1e-9) << name << " at " << t_request;
+        // At a cycle boundary of the gait before it.
+        const double start = schedule.gaitStartTime(t_switch - 1e-6);
+        const double period = schedule.gaitAt(t_switch - 1e-6)->duration();
+        const double cycles = (t_switch - start) / period;
+        EXPECT_NEAR(cycles, std::round(cycles), 1e-9) << name << " at " << t_request;
+      }
+    }
+  }
+}
+
 TEST(GaitSchedule, StanceTrotStanceIsClean) {
   GaitSchedule schedule(library(), "stance", 0.0);
   EXPECT_DOUBLE_EQ(schedule.requestGait("trot", 0.2), 0.5);  // next stance boundary
@@ -307,6 +416,8 @@ TEST(GaitSchedule, RejectsBadRequests) {
   EXPECT_THROW(schedule.requestGait("pace", 0.5), std::invalid_argument);
   EXPECT_THROW(GaitSchedule(library(), "gallop", 0.0), std::invalid_argument);
   EXPECT_THROW(schedule.modeSchedule(2.0, 1.0), std::invalid_argument);
+  EXPECT_THROW(GaitSchedule(library(), "trot", 0.0, -0.1), std::invalid_argument);
+  EXPECT_THROW(GaitSchedule(library(), "trot", 0.0, std::nan("")), std::invalid_argument);
 }
 
 }  // namespace

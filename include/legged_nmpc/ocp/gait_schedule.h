@@ -8,24 +8,33 @@
 /// start time given to the constructor) the robot stands: all feet in contact. Everything is a
 /// pure function of the requests and the query times: no wall clock, no hidden state.
 ///
-/// Gait switches happen at the next CYCLE BOUNDARY of the running gait at or after the request
-/// time (trot from 0 s, request at 0.5 s → the new gait starts at 0.7 s). Why the cycle
-/// boundary and not the next touchdown: every gait template starts its cycle with a full set of
-/// touchdowns of the feet that were swinging in its last mode (trot: LF and RH land at 0.7 s),
-/// so at a boundary no swing is cut short; a switch at an arbitrary touchdown could start the
-/// new gait in the middle of a swing of another leg and produce swings of a few milliseconds.
-/// The new gait then starts at the beginning of its own cycle and repeats from there. Switching
-/// from or to "stance" is therefore clean: stance → trot at a 0.5 s boundary of stance lifts off
-/// the first trot pair there; trot → stance at a 0.7 s boundary lands the pair in swing. One
-/// limit of the rule: the templates that end in a flight phase (flying_trot, pace, skipping) lift
-/// a pair off at the start of that flight (20–30 ms before the boundary) to land it in the next
-/// cycle; a switch to a gait that has this pair in contact at its start (stance, for example)
-/// lands it at the boundary after that short swing, which the swing planner scales down
-/// (swing_time_scale). Any switch instant of these gaits cuts some swing; the boundary cuts the
-/// least for all other templates.
+/// Gait switches happen at the first CYCLE BOUNDARY of the running gait at or after the request
+/// time plus the minimum lead time L (a constructor argument, 0 by default): trot from 0 s,
+/// L = 0, request at 0.5 s → the new gait starts at 0.7 s; with L = 0.3 s it starts at 1.4 s.
+/// Why the lead: a receding-horizon planner that is told of a switch only at the switch has no
+/// time to prepare for it (shift the centre of mass over the new support, converge its
+/// real-time iterations on the new mode sequence); with L > 0 every switch is known at least L
+/// in advance (mpc_settings.h, gait_switch_lead_time, says how much the MPC needs). Why the
+/// cycle boundary and not the next touchdown: every gait template starts its cycle with a full
+/// set of touchdowns of the feet that were swinging in its last mode (trot: LF and RH land at
+/// 0.7 s), so at a boundary no swing is cut short; a switch at an arbitrary touchdown could
+/// start the new gait in the middle of a swing of another leg and produce swings of a few
+/// milliseconds. The new gait then starts at the beginning of its own cycle and repeats from
+/// there. Switching from or to "stance" is therefore clean: stance → trot at a 0.5 s boundary of
+/// stance lifts off the first trot pair there; trot → stance at a 0.7 s boundary lands the pair
+/// in swing. One limit of the rule: the templates that end in a flight phase (flying_trot, pace,
+/// skipping) lift a pair off at the start of that flight (20–30 ms before the boundary) to land
+/// it in the next cycle; a switch to a gait that has this pair in contact at its start (stance,
+/// for example) lands it at the boundary after that short swing, which the swing planner scales
+/// down (swing_time_scale). Any switch instant of these gaits cuts some swing; the boundary cuts
+/// the least for all other templates.
 ///
-/// A request cancels every switch that was scheduled after its request time (the latest request
-/// wins), so requests are meant to be made with non-decreasing request times, as the MPC does.
+/// The schedule before t_request + L is frozen, so that no plan ever sees its near future
+/// change: a request cancels every switch scheduled at or after t_request + L (the latest
+/// request wins) and keeps the ones before, and "the running gait" is the one that runs at
+/// t_request + L. Requesting that gait again cancels the later switches and changes nothing
+/// else (in particular a repeated request does not postpone its own pending switch).
+/// Requests are meant to be made with non-decreasing request times, as the MPC does.
 ///
 /// Floating point: event times are computed as start + c·T + τ_k; times within kTimeTolerance
 /// of an event count as at the event (right-continuous, like ModeSchedule).
@@ -49,22 +58,30 @@ class GaitSchedule {
   /// Times closer than this to an event are treated as at the event (s).
   static constexpr double kTimeTolerance = 1e-9;
 
-  /// Runs @p initial_gait from @p start_time (standing before). Throws std::invalid_argument for
-  /// an unknown gait (the message lists the known ones) or a non-finite start time.
-  GaitSchedule(GaitLibrary library, const std::string& initial_gait, double start_time)
-      : library_(std::move(library)) {
+  /// Runs @p initial_gait from @p start_time (standing before); later switches take effect no
+  /// sooner than @p min_lead_time (s) after their request (see the file comment). Throws
+  /// std::invalid_argument for an unknown gait (the message lists the known ones), a non-finite
+  /// start time or a lead time that is negative or not finite.
+  GaitSchedule(GaitLibrary library, const std::string& initial_gait, double start_time,
+               double min_lead_time = 0.0)
+      : library_(std::move(library)), min_lead_time_(min_lead_time) {
     if (!std::isfinite(start_time)) {
       throw std::invalid_argument("GaitSchedule: start time is not finite");
+    }
+    if (!(std::isfinite(min_lead_time) && min_lead_time >= 0.0)) {
+      throw std::invalid_argument("GaitSchedule: minimum lead time " +
+                                  std::to_string(min_lead_time) + " s must be finite and >= 0");
     }
     library_.at(initial_gait);  // throws for an unknown name
     segments_.push_back({start_time, library_.indexOf(initial_gait)});
   }
 
-  /// Requests gait @p name at time @p t_request: it starts at the first cycle boundary of the
-  /// gait running at @p t_request that is ≥ t_request, and every switch scheduled after
-  /// t_request is cancelled. Returns the time from which @p name runs (for a request of the
-  /// running gait: the time it has been running since; nothing changes). Throws
-  /// std::invalid_argument for an unknown gait or t_request before the start time.
+  /// Requests gait @p name at time @p t_request. With t_e = t_request + min_lead_time(): every
+  /// switch scheduled at or after t_e is cancelled, and @p name starts at the first cycle
+  /// boundary ≥ t_e of the gait that then runs at t_e. Returns the time from which @p name runs
+  /// (if it is the gait running at t_e: the time it has been, or will be, running since; nothing
+  /// else changes). Throws std::invalid_argument for an unknown gait or t_request before the
+  /// start time.
   double requestGait(const std::string& name, double t_request) {
     library_.at(name);  // throws for an unknown name, listing the known ones
     const int gait = library_.indexOf(name);
@@ -73,16 +90,17 @@ class GaitSchedule {
                                   std::to_string(t_request) + " is before the start time " +
                                   std::to_string(segments_.front().start));
     }
-    while (segments_.size() > 1 && segments_.back().start > t_request + kTimeTolerance) {
+    const double t_earliest = t_request + min_lead_time_;
+    while (segments_.size() > 1 && segments_.back().start > t_earliest + kTimeTolerance) {
       segments_.pop_back();
     }
     Segment& current = segments_.back();
     if (current.gait == gait) return current.start;
     const double period = library_.gaits()[current.gait].duration();
-    const double cycles = std::ceil((t_request - current.start - kTimeTolerance) / period);
+    const double cycles = std::ceil((t_earliest - current.start - kTimeTolerance) / period);
     const double switch_time = current.start + std::max(0.0, cycles) * period;
     if (switch_time <= current.start + kTimeTolerance) {
-      current.gait = gait;  // the current segment has only just begun: replace its gait
+      current.gait = gait;  // the current segment begins at t_earliest: replace its gait
     } else {
       segments_.push_back({switch_time, gait});
     }
@@ -169,6 +187,8 @@ class GaitSchedule {
   const GaitLibrary& library() const { return library_; }
   /// The schedule's start time (s).
   double start_time() const { return segments_.front().start; }
+  /// Minimum time between a request and the switch it causes (s; see the file comment).
+  double min_lead_time() const { return min_lead_time_; }
 
  private:
   struct Segment {
@@ -285,6 +305,7 @@ class GaitSchedule {
   }
 
   GaitLibrary library_;
+  double min_lead_time_;           // s, >= 0
   std::vector<Segment> segments_;  // sorted by start, at least one
 };
 
