@@ -10,3 +10,6 @@ feedback_gains: true         # put the Riccati gains K into the policy
 latency_mode: fixed          # fixed | measured (closed loop: when a policy becomes available)
 latency_ms: 10.0             # fixed latency: the state at t is acted on from t + 10 ms
 initial_gait: stance         # gait clock at start-up
+gait_switch_lead_time: 0.3   # s: a gait requested at t starts at the first cycle boundary of the
+                             # running gait at or after t + 0.3 s, so the plan sees it coming
+                             # (with 0 s notice dynamic_walk -> pace dipped the base 6 cm)

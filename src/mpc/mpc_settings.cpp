@@ -41,11 +41,17 @@ void MpcSettings::validate() const {
     throw std::invalid_argument("MpcSettings: latency_ms must be finite and >= 0");
   }
   if (initial_gait.empty()) throw std::invalid_argument("MpcSettings: initial_gait is empty");
+  if (!(std::isfinite(gait_switch_lead_time) && gait_switch_lead_time >= 0.0)) {
+    throw std::invalid_argument("MpcSettings: gait_switch_lead_time = " +
+                                std::to_string(gait_switch_lead_time) +
+                                " must be finite and >= 0 (s)");
+  }
 }
 
 MpcSettings loadMpcSettings(const ConfigNode& node) {
   node.expectKeys({"rate_hz", "sqp_iterations", "initial_sqp_iterations", "num_threads",
-                   "dynamics", "feedback_gains", "latency_mode", "latency_ms", "initial_gait"});
+                   "dynamics", "feedback_gains", "latency_mode", "latency_ms", "initial_gait",
+                   "gait_switch_lead_time"});
   MpcSettings s;
   s.rate_hz = node.get<double>("rate_hz");
   s.sqp_iterations = node.get<int>("sqp_iterations");
@@ -54,6 +60,7 @@ MpcSettings loadMpcSettings(const ConfigNode& node) {
   s.feedback_gains = node.get<bool>("feedback_gains");
   s.latency_ms = node.get<double>("latency_ms");
   s.initial_gait = node.get<std::string>("initial_gait");
+  s.gait_switch_lead_time = node.get<double>("gait_switch_lead_time");
   try {
     s.dynamics = parseCentroidalModelKind(node.get<std::string>("dynamics"));
   } catch (const ConfigError&) {

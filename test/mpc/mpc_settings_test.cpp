@@ -19,6 +19,7 @@ feedback_gains: true
 latency_mode: fixed
 latency_ms: 10.0
 initial_gait: stance
+gait_switch_lead_time: 0.3
 )";
 
 std::string errorOf(const std::string& text) {
@@ -48,6 +49,7 @@ TEST(MpcSettingsTest, TheShippedFileLoadsWithTheDocumentedDefaults) {
   EXPECT_EQ(s.latency_mode, LatencyMode::kFixed);
   EXPECT_EQ(s.latency_ms, d.latency_ms);
   EXPECT_EQ(s.initial_gait, "stance");
+  EXPECT_EQ(s.gait_switch_lead_time, d.gait_switch_lead_time);
 }
 
 TEST(MpcSettingsTest, ParsesEveryKey) {
@@ -57,6 +59,9 @@ TEST(MpcSettingsTest, ParsesEveryKey) {
   const MpcSettings m = loadMpcSettings(
       ConfigNode::loadString(replaced("latency_mode", "latency_mode: measured"), "mpc.yaml"));
   EXPECT_EQ(m.latency_mode, LatencyMode::kMeasured);
+  const MpcSettings l = loadMpcSettings(ConfigNode::loadString(
+      replaced("gait_switch_lead_time", "gait_switch_lead_time: 0.45"), "mpc.yaml"));
+  EXPECT_EQ(l.gait_switch_lead_time, 0.45);
 }
 
 TEST(MpcSettingsTest, EveryErrorNamesTheFileAndTheKey) {
@@ -74,6 +79,16 @@ TEST(MpcSettingsTest, EveryErrorNamesTheFileAndTheKey) {
   EXPECT_NE(range.find("rate_hz"), std::string::npos) << range;
   const std::string neg = errorOf(replaced("latency_ms", "latency_ms: -1"));
   EXPECT_NE(neg.find("latency_ms"), std::string::npos) << neg;
+  const std::string lead_missing = errorOf(replaced("gait_switch_lead_time", ""));
+  EXPECT_NE(lead_missing.find("gait_switch_lead_time"), std::string::npos) << lead_missing;
+  EXPECT_NE(lead_missing.find("mpc.yaml"), std::string::npos) << lead_missing;
+  const std::string lead_neg =
+      errorOf(replaced("gait_switch_lead_time", "gait_switch_lead_time: -0.1"));
+  EXPECT_NE(lead_neg.find("gait_switch_lead_time"), std::string::npos) << lead_neg;
+  EXPECT_NE(lead_neg.find("mpc.yaml"), std::string::npos) << lead_neg;
+  const std::string lead_type =
+      errorOf(replaced("gait_switch_lead_time", "gait_switch_lead_time: soon"));
+  EXPECT_NE(lead_type.find("gait_switch_lead_time"), std::string::npos) << lead_type;
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <utility>
 
 #include "ocp/locomotion_test_setup.h"
 
@@ -42,12 +43,16 @@ TEST(MpcTest, StandingUpdatesFollowingThePlanStayConverged) {
 
 TEST(MpcTest, TrottingUpdatesFollowingThePlanConverge) {
   auto mpc = makeMpc();
-  ASSERT_EQ(mpc->requestGait("trot", 0.0), MpcStatus::kOk);
+  double t_switch = -1.0;
+  ASSERT_EQ(mpc->requestGait("trot", 0.0, &t_switch), MpcStatus::kOk);
   StateVector s = mpc->problem().standingState();
   mpc->update(0.0, s);
   ASSERT_EQ(mpc->info().status, MpcStatus::kOk);
   double theta = 0.0;
-  for (int k = 1; k <= 30; ++k) {
+  // 0.3 s of trotting after the switch (0.5 s with the default lead: the next stance boundary).
+  const int updates = static_cast<int>(std::lround(100.0 * (t_switch + 0.3)));
+  ASSERT_GE(updates, 30);
+  for (int k = 1; k <= updates; ++k) {
     const double t = 0.01 * k;
     PolicySample sample;
     mpc->policy().evaluate(t, &sample);
@@ -66,7 +71,9 @@ TEST(MpcTest, AGaitRequestChangesTheContactFlagsAtTheSwitchTime) {
   mpc->update(0.0, s);
   double t_switch = -1.0;
   ASSERT_EQ(mpc->requestGait("trot", 0.1, &t_switch), MpcStatus::kOk);
-  ASSERT_GT(t_switch, 0.1);
+  // The first stance boundary (0.5 s cycle) at or after 0.1 s + the lead.
+  ASSERT_GE(t_switch, 0.1 + mpc->settings().gait_switch_lead_time - 1e-9);
+  EXPECT_NEAR(t_switch, 0.5, 1e-12);
   mpc->update(0.1, s);
   ASSERT_EQ(mpc->info().status, MpcStatus::kOk);
   const Policy& p = mpc->policy();
@@ -86,6 +93,31 @@ TEST(MpcTest, AGaitRequestChangesTheContactFlagsAtTheSwitchTime) {
       EXPECT_LT(after.u.segment<3>(input_index::contactForce(leg)).norm(), 1e-3) << leg;
     }
   }
+}
+
+// The Mpc's gait clock uses settings.gait_switch_lead_time: the returned switch time is the
+// one the plan switches at.
+TEST(MpcTest, GaitSwitchesKeepTheLeadTimeOfTheSettings) {
+  // (lead, switch time of a request at 0.1 s): stance boundaries every 0.5 s.
+  for (const auto& [lead, expected] : {std::pair{0.0, 0.5}, {0.3, 0.5}, {0.45, 1.0}}) {
+    MpcSettings settings;
+    settings.gait_switch_lead_time = lead;
+    auto mpc = makeMpc(settings);
+    EXPECT_EQ(mpc->gaitSchedule().min_lead_time(), lead);
+    const StateVector s = mpc->problem().standingState();
+    mpc->update(0.0, s);
+    double t_switch = -1.0;
+    ASSERT_EQ(mpc->requestGait("trot", 0.1, &t_switch), MpcStatus::kOk);
+    EXPECT_NEAR(t_switch, expected, 1e-12) << lead;
+    mpc->update(0.1, s);
+    ASSERT_EQ(mpc->info().status, MpcStatus::kOk);
+    const ContactFlags trot_start = mpc->gaitSchedule().library().at("trot").modes()[0];
+    EXPECT_EQ(mpc->modeSchedule().contactFlagsAt(t_switch - 1e-3), ContactFlags::stance());
+    EXPECT_EQ(mpc->modeSchedule().contactFlagsAt(t_switch + 1e-3), trot_start) << lead;
+  }
+  MpcSettings bad;
+  bad.gait_switch_lead_time = -0.1;
+  EXPECT_THROW(makeMpc(bad), std::invalid_argument);
 }
 
 TEST(MpcTest, UnknownGaitIsRejectedNamingTheKnownGaits) {

@@ -4,8 +4,9 @@
 /// solver and the gait clock, turns (t, measured state, command, gait requests) into a Policy.
 ///
 /// One update(t, ŝ):
-///   1. the mode schedule of [t, t + T] is cut from the gait clock (gait_schedule.h; gait
-///      requests switch at the next cycle boundary of the running gait);
+///   1. the mode schedule of [t, t + T] is cut from the gait clock (gait_schedule.h; a gait
+///      requested at t_r switches at the first cycle boundary of the running gait at or after
+///      t_r + settings.gait_switch_lead_time, so the plan sees every switch coming);
 ///   2. the OCP is set up at t from ŝ and the command (time grid with a node on every switch,
 ///      references, swing references; locomotion_problem.h);
 ///   3. warm start: the previous policy shifted onto the new grid (warm_start.h); the first
@@ -90,8 +91,9 @@ class Mpc {
  public:
   /// Builds the OCP for @p model / @p legs with @p task (its centroidal model replaced by
   /// settings.dynamics), the SQP solvers and the gait clock over @p gaits running
-  /// settings.initial_gait from @p start_time (s). Allocates everything. Throws
-  /// std::invalid_argument for invalid settings or an unknown initial gait.
+  /// settings.initial_gait from @p start_time (s) with settings.gait_switch_lead_time.
+  /// Allocates everything. Throws std::invalid_argument for invalid settings or an unknown
+  /// initial gait.
   Mpc(const RobotModel& model, const LegFrames& legs, const TaskSettings& task,
       const GaitLibrary& gaits, const MpcSettings& settings, double start_time = 0.0)
       : settings_((settings.validate(), settings)),
@@ -101,7 +103,7 @@ class Mpc {
             *problem_, sqpSettings(settings.sqp_iterations, settings))),
         initial_solver_(std::make_unique<SqpSolver>(
             *problem_, sqpSettings(settings.initial_sqp_iterations, settings))),
-        gaits_(gaits, settings.initial_gait, start_time),
+        gaits_(gaits, settings.initial_gait, start_time, settings.gait_switch_lead_time),
         policy_(problem_->horizon()) {
     const int n = problem_->horizon();
     modes_.reserve(64);
@@ -132,8 +134,9 @@ class Mpc {
     return clamped ? MpcStatus::kCommandClamped : MpcStatus::kOk;
   }
 
-  /// Requests gait @p name at time @p t (switches at the next cycle boundary of the running
-  /// gait, gait_schedule.h); the switch time goes to @p switch_time if given. Unknown name →
+  /// Requests gait @p name at time @p t (switches at the first cycle boundary of the running
+  /// gait at or after t + settings().gait_switch_lead_time, GaitSchedule::requestGait); the
+  /// switch time goes to @p switch_time if given. Unknown name →
   /// kUnknownGait with lastError() naming the known gaits; a time before the clock's start or
   /// not finite → kInvalidRequest. Nothing changes on an error.
   MpcStatus requestGait(const std::string& name, double t, double* switch_time = nullptr) {

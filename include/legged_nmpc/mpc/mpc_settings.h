@@ -52,9 +52,21 @@ struct MpcSettings {
   double latency_ms = 10.0;
   /// Gait the gait clock runs at construction (standing until the first request).
   std::string initial_gait = "stance";
+  /// Minimum lead time of a gait switch (s): a gait requested at t starts at the first cycle
+  /// boundary of the running gait at or after t + gait_switch_lead_time (gait_schedule.h), so
+  /// every switch is in the plan's horizon for at least this long before it happens. Without
+  /// a lead, a request that lands on a cycle boundary switches at once and the real-time
+  /// iteration meets the new contacts unprepared: dynamic_walk → pace with 0 s notice dipped
+  /// the base 6 cm (min height 0.523 m, roll 0.163 rad); with exactly 0.05 / 0.10 / 0.15 /
+  /// 0.20 s notice the pace phase bottomed at 0.549 / 0.582 / 0.586 / 0.586 m with roll
+  /// 0.134 / 0.107 / 0.095 / 0.095 rad (gait_tour, every request moved to exactly that notice).
+  /// 0.3 s is twice the 0.15 s (15 updates at 100 Hz) from which the switch no longer shows,
+  /// and delays a reaction by at most 0.3 s plus one cycle of the running gait.
+  double gait_switch_lead_time = 0.3;
 
   /// Throws std::invalid_argument naming the first field out of range (rate_hz in (0, 1000],
-  /// iterations and threads >= 1, latency_ms >= 0 and finite, initial_gait not empty).
+  /// iterations and threads >= 1, latency_ms >= 0 and finite, initial_gait not empty,
+  /// gait_switch_lead_time >= 0 and finite).
   void validate() const;
 };
 
