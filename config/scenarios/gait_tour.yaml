@@ -1,5 +1,6 @@
 # Every gait in turn, in place, 4 s each (acceptance: no fall through every switch). Switches
-# happen at the next cycle boundary of the running gait (gait_schedule.h).
+# happen at the first cycle boundary of the running gait at or after the request + the
+# gait_switch_lead_time of mpc.yaml (0.3 s; gait_schedule.h).
 duration: 38.0
 seed: 1
 commands:
