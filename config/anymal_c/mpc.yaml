@@ -6,7 +6,9 @@ initial_sqp_iterations: 10   # first update (standing guess): converge before th
 num_threads: 1               # SQP per-node threads (results do not depend on it)
 dynamics: full               # srbd | full; full keeps the swing legs' momentum (with srbd the
                              # 0.5 m/s trot pitched nose-down and walked 14 % too fast)
-feedback_gains: true         # put the Riccati gains K into the policy
+feedback_gains: false        # put the Riccati gains K into the policy: needed only when the WBC
+                             # applies them (wbc.yaml use_feedback_gains); computing and copying
+                             # N 24x24 gains per update costs ~5 % of the closed loop otherwise
 latency_mode: fixed          # fixed | measured (closed loop: when a policy becomes available)
 latency_ms: 10.0             # fixed latency: the state at t is acted on from t + 10 ms
 initial_gait: stance         # gait clock at start-up

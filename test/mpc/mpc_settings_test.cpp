@@ -50,6 +50,10 @@ TEST(MpcSettingsTest, TheShippedFileLoadsWithTheDocumentedDefaults) {
   EXPECT_EQ(s.latency_ms, d.latency_ms);
   EXPECT_EQ(s.initial_gait, "stance");
   EXPECT_EQ(s.gait_switch_lead_time, d.gait_switch_lead_time);
+  // The shipped WBC does not apply gains (wbc.yaml), so the shipped MPC does not compute them;
+  // the library default (MpcSettings{}) keeps them on.
+  EXPECT_FALSE(s.feedback_gains);
+  EXPECT_TRUE(d.feedback_gains);
 }
 
 TEST(MpcSettingsTest, ParsesEveryKey) {

@@ -197,10 +197,9 @@ TEST_P(LocomotionPlanTest, TrotPlanConvergesAndMeetsTheConstraints) {
   EXPECT_TRUE(allFinite(s.trot_plan));
 }
 
-// KNOWN FAILURE, kept at the issue's bar and not loosened: measured 1.5e-18 N: rounding of the Householder projection; exact zeros need the unit rows of D eliminated by selection.
-// Disabled so that the suite that gates every landing stays meaningful; run it with
-// --gtest_also_run_disabled_tests. Tracked as open in issue 4.
-TEST_P(LocomotionPlanTest, DISABLED_TrotPlanSwingForcesAreExactlyZero) {
+// Exactly zero, not 1e-18: the projection eliminates the "f = 0" unit rows by selection
+// (constraint_projection.h), so a swing force's step is exactly -f.
+TEST_P(LocomotionPlanTest, TrotPlanSwingForcesAreExactlyZero) {
   EXPECT_EQ(solves(GetParam()).trot_summary.max_swing_force, 0.0);
 }
 

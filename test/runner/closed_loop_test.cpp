@@ -123,5 +123,24 @@ TEST(ClosedLoopTest, FixedLatencyRunsAreBitIdentical) {
   EXPECT_EQ(ra.samples.back().theta_WB, rb.samples.back().theta_WB);
 }
 
+// A WBC that applies feedback gains with an MPC that does not compute them is a configuration
+// error, reported before anything runs; with the gains on both sides the loop runs.
+TEST(ClosedLoopTest, FeedbackGainsMustBeComputedWhenTheWbcUsesThem) {
+  ClosedLoopConfig config = configOf("trot_forward");
+  config.scenario.duration = 0.5;
+  config.wbc.use_feedback_gains = true;
+  config.mpc.feedback_gains = false;
+  try {
+    ClosedLoop loop(config);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("use_feedback_gains"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("feedback_gains: true"), std::string::npos) << e.what();
+  }
+  config.mpc.feedback_gains = true;
+  ClosedLoop loop(config);
+  EXPECT_FALSE(loop.run().metrics.fell);
+}
+
 }  // namespace
 }  // namespace legged_nmpc

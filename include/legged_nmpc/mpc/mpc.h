@@ -259,7 +259,7 @@ class Mpc {
     for (int k = 0; k < n; ++k) {
       const auto i = static_cast<std::size_t>(k);
       policy_.inputs[i] = result.u[i];
-      policy_.gains[i] = result.K[i];
+      if (settings_.feedback_gains) policy_.gains[i] = result.K[i];  // else zero, as built
       policy_.contacts[i] = contacts_[i];
     }
     policy_.valid = true;

@@ -117,7 +117,7 @@ class ClosedLoop {
  public:
   /// Builds the model, MPC, WBC and simulator from @p config (already validated).
   explicit ClosedLoop(const ClosedLoopConfig& config)
-      : config_(config),
+      : config_(checkedConfig(config)),
         model_(loadRobotModel(config.legs)),
         mpc_(model_, config.legs, config.task, config.gaits, config.mpc),
         wbc_(model_, config.legs, config.wbc),
@@ -125,6 +125,17 @@ class ClosedLoop {
         delay_(mpc_.problem().horizon()) {
     q_ = Eigen::VectorXd::Zero(model_.nq());
     v_ = Eigen::VectorXd::Zero(model_.nv());
+  }
+
+  /// @p config if its parts agree; throws std::invalid_argument naming the keys otherwise (a
+  /// WBC that applies feedback gains needs an MPC that computes them).
+  static const ClosedLoopConfig& checkedConfig(const ClosedLoopConfig& config) {
+    if (config.wbc.use_feedback_gains && !config.mpc.feedback_gains) {
+      throw std::invalid_argument(
+          "ClosedLoop: wbc.yaml use_feedback_gains is true but mpc.yaml feedback_gains is "
+          "false: the policy would carry no gains; set feedback_gains: true");
+    }
+    return config;
   }
 
   /// Runs the scenario; writes DIR/log.csv and DIR/metrics.json if @p out_dir is not empty

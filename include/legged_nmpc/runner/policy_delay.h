@@ -9,6 +9,8 @@
 
 #include <cmath>
 
+#include <utility>
+
 #include "legged_nmpc/mpc/policy.h"
 
 namespace legged_nmpc {
@@ -36,7 +38,7 @@ class PolicyDelay {
   /// submit() of the same step). Returns true if the active policy changed.
   bool advance(long step) {
     if (!has_pending_ || step < release_step_) return false;
-    active_ = pending_;
+    std::swap(active_, pending_);  // no copy of the N gains (24 x 24 each); pending_ is stale
     has_pending_ = false;
     return true;
   }

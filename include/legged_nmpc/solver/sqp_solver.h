@@ -406,13 +406,12 @@ class SqpSolver {
     if (hasSolution(last_qp)) {
       // Swapping hands the QP's buffers to the result without copying; the solver's buffers
       // (same sizes) are overwritten by the next QP.
-      std::swap(result_.K, solution_.K);
+      // Without a feedback policy result_.K stays the zeros it was built with (no swap, no
+      // per-iteration memset of N gains).
+      if (settings_.use_feedback_policy) std::swap(result_.K, solution_.K);
       std::swap(result_.lambda, solution_.lambda);
       std::swap(result_.nu, solution_.nu);
       std::copy(solution_.nc.begin(), solution_.nc.end(), result_.nc.begin());
-      if (!settings_.use_feedback_policy) {
-        for (auto& K : result_.K) K.setZero();
-      }
     } else {
       zeroMultipliers();
     }
