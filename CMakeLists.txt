@@ -45,8 +45,10 @@ if(LEGGED_NMPC_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"
    AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # GCC 12's own AVX-512 intrinsics (_mm512_extractf64x4_pd via _mm256_undefined_pd) trip
   # -W(maybe-)uninitialized once inlined into Eigen's packet code: ~1000 false positives per
-  # build (GCC bug 105593, fixed in GCC 13). Our own targets only; consumers are unaffected.
-  add_compile_options(-Wno-maybe-uninitialized -Wno-uninitialized)
+  # build (GCC bug 105593, fixed in GCC 13); and Eigen's runtime-size packet loops on
+  # fixed-size storage (v.head(n) of a Vector<16>) trip -Warray-bounds in code GCC cannot prove
+  # dead. Our own targets only; consumers are unaffected.
+  add_compile_options(-Wno-maybe-uninitialized -Wno-uninitialized -Wno-array-bounds)
 endif()
 
 # ---------------------------------------------------------------------------------------------
