@@ -63,7 +63,9 @@ TEST(Kinematics, FootJacobiansMatchMujocoJacSite) {
       EXPECT_EQ(legJacobian(data, leg), J_leg);
       // Other legs' joint columns are exactly zero.
       for (int other = 0; other < model.numLegs(); ++other) {
-        if (other != leg) EXPECT_EQ(J[leg].middleCols(6 + 3 * other, 3).norm(), 0.0);
+        if (other != leg) {
+          EXPECT_EQ(J[leg].middleCols(6 + 3 * other, 3).norm(), 0.0);
+        }
       }
     }
   }
