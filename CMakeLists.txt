@@ -116,7 +116,11 @@ target_link_libraries(legged_nmpc_core
   PRIVATE ${urdfdom_LIBRARIES} ${SUITESPARSE_LIBRARIES})
 target_compile_definitions(legged_nmpc_core PUBLIC EIGEN_MPL2_ONLY)
 if(LEGGED_NMPC_NATIVE)
-  target_compile_options(legged_nmpc_core PUBLIC -march=native)
+  # AVX-512 off even where the CPU has it: with 512-bit packets Eigen's small fixed-size model
+  # code and the 24-wide QP blocks run no faster (measured on this machine: closed loop 3.01x vs
+  # 3.15x real time, SQP iteration full/1 2.98 vs 2.76 ms), and GCC 12 miscompiles nothing but
+  # warns a lot. AVX2 + FMA is what the kernels need.
+  target_compile_options(legged_nmpc_core PUBLIC -march=native -mno-avx512f)
 endif()
 
 # The MuJoCo wrapper lives in its own library so that the core stays MuJoCo-free.
