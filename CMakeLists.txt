@@ -47,8 +47,10 @@ if(LEGGED_NMPC_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"
   # -W(maybe-)uninitialized once inlined into Eigen's packet code: ~1000 false positives per
   # build (GCC bug 105593, fixed in GCC 13); and Eigen's runtime-size packet loops on
   # fixed-size storage (v.head(n) of a Vector<16>) trip -Warray-bounds in code GCC cannot prove
-  # dead. Our own targets only; consumers are unaffected.
-  add_compile_options(-Wno-maybe-uninitialized -Wno-uninitialized -Wno-array-bounds)
+  # dead; with AVX2, Eigen's BlasUtil index arithmetic trips -Waggressive-loop-optimizations the
+  # same way. Our own targets only; consumers are unaffected.
+  add_compile_options(-Wno-maybe-uninitialized -Wno-uninitialized -Wno-array-bounds
+    -Wno-aggressive-loop-optimizations)
 endif()
 
 # ---------------------------------------------------------------------------------------------
