@@ -509,14 +509,7 @@ class ConstraintProjection {
       const double scale = 1.0 / (alpha - beta);
       for (int i = 1; i < len; ++i) x[i] *= scale;
       x[0] = beta;
-      for (int c = j + 1; c < ng; ++c) {  // A(j:, c) <- H_j A(j:, c)
-        double* y = a + j + c * ld;
-        double dot = y[0];
-        for (int i = 1; i < len; ++i) dot += x[i] * y[i];
-        dot *= tau[j];
-        y[0] -= dot;
-        for (int i = 1; i < len; ++i) y[i] -= dot * x[i];
-      }
+      for (int c = j + 1; c < ng; ++c) applyReflector(x, len, tau[j], a + j + c * ld);
     }
     for (int b = 0; b < ng; ++b) {
       for (int i = 0; i <= b; ++i) R(ns + i, ns + b) = a[i + b * ld];
@@ -537,15 +530,7 @@ class ConstraintProjection {
     for (int j = ng - 1; j >= 0; --j) {
       if (tau[j] == 0.0) continue;
       const double* v = a + j + j * ld;  // v = [1; essential]
-      const int len = nG - j;
-      for (int c = j; c < nG; ++c) {
-        double* y = q + j + c * lq;
-        double dot = y[0];
-        for (int i = 1; i < len; ++i) dot += v[i] * y[i];
-        dot *= tau[j];
-        y[0] -= dot;
-        for (int i = 1; i < len; ++i) y[i] -= dot * v[i];
-      }
+      for (int c = j; c < nG; ++c) applyReflector(v, nG - j, tau[j], q + j + c * lq);
     }
     return QpStatus::kSuccess;
   }
@@ -555,17 +540,23 @@ class ConstraintProjection {
   template <typename Vec>
   static void rotateTransposeInPlace(const ProjectedStage& ps, Vec& v) {
     const int ns = ps.ns, nG = ps.nG, ng = ps.nc - ps.ns;
-    auto vg = v.segment(ns, nG);
+    double* vg = v.data() + ns;  // contiguous: v is a VectorXd segment
     for (int j = 0; j < ng; ++j) {
       const double tau = ps.h_coeffs(j);
       if (tau == 0.0) continue;
-      // H_j = I - tau v_j v_j^T with v_j = [0 (j); 1; qr(j+1:, j)].
-      double dot = vg(j);
-      for (int i = j + 1; i < nG; ++i) dot += ps.qr(i, j) * vg(i);
-      dot *= tau;
-      vg(j) -= dot;
-      for (int i = j + 1; i < nG; ++i) vg(i) -= dot * ps.qr(i, j);
+      // H_j acts on rows j.. with v_j = [1; qr(j+1:, j)].
+      applyReflector(&ps.qr.coeffRef(j, j), nG - j, tau, vg + j);
     }
+  }
+
+  // y <- (I - tau v v^T) y for a Householder vector v = [1; v[1..len)] (v[0] is not read: it
+  // holds R_jj in the QR storage) and a contiguous y of length len.
+  static void applyReflector(const double* v, int len, double tau, double* y) {
+    double dot = y[0];
+    for (int i = 1; i < len; ++i) dot += v[i] * y[i];
+    dot *= tau;
+    y[0] -= dot;
+    for (int i = 1; i < len; ++i) y[i] -= dot * v[i];
   }
 
   static int maxOf(const std::vector<int>& v) {
