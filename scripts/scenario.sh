@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Runs one closed-loop scenario headless: scripts/scenario.sh FILE.yaml DIR
 # Builds the package first if legged_nmpc_run is not installed yet or the sources are newer
-# (colcon, as scripts/demo.sh does), then writes DIR/metrics.json and DIR/log.csv and prints a
-# summary. Exit status: 0 no fall, 1 the robot fell, 2 bad arguments or configuration.
+# (colcon, as scripts/demo.sh does), then writes DIR/metrics.json and DIR/log.csv, prints a
+# summary and the path of DIR/summary.png (scripts/plot_run.py). Exit status: 0 no fall, 1 the
+# robot fell, 2 bad arguments or configuration.
 set -euo pipefail
 if [ $# -ne 2 ]; then
   echo "usage: scripts/scenario.sh FILE.yaml DIR" >&2
@@ -19,4 +20,15 @@ if [ -z "$binary" ] || [ -n "$(find "$REPO_ROOT/include" "$REPO_ROOT/src" "$REPO
   colcon_build
 fi
 source_install
-legged_nmpc_run --scenario "$scenario" --out "$out"
+status=0
+legged_nmpc_run --scenario "$scenario" --out "$out" || status=$?
+# The plot of the run (velocity vs command, base height, gait diagram, solve times), also when
+# the robot fell (status 1); not when the run never started (status 2).
+if [ "$status" -le 1 ]; then
+  if python3 "$REPO_ROOT/scripts/plot_run.py" "$out" >/dev/null; then
+    echo "  plot: $out/summary.png"
+  else
+    echo "  (no plot: scripts/plot_run.py failed; it needs Debian's python3-matplotlib)" >&2
+  fi
+fi
+exit "$status"
