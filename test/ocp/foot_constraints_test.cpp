@@ -148,13 +148,7 @@ TEST_P(FootConstraintsTest, PositionErrorGainOnlyTouchesTheSwingNormalVelocityRo
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Kinds, FootConstraintsTest,
-                         ::testing::Values(CentroidalModelKind::kSingleRigidBody,
-                                           CentroidalModelKind::kFullCentroidal),
-                         [](const auto& info) {
-                           return info.param == CentroidalModelKind::kSingleRigidBody ? "Srbd"
-                                                                                      : "Full";
-                         });
+INSTANTIATE_TEST_SUITE_P(Kinds, FootConstraintsTest, test::kModelKinds, test::modelKindName);
 
 }  // namespace
 }  // namespace legged_nmpc

@@ -217,13 +217,7 @@ TEST_P(LocomotionPlanTest, DISABLED_TrotWarmStartTakesAtMostTwoIterations) {
   EXPECT_LE(s.warm.iterations, 2);
 }
 
-INSTANTIATE_TEST_SUITE_P(Kinds, LocomotionPlanTest,
-                         ::testing::Values(CentroidalModelKind::kSingleRigidBody,
-                                           CentroidalModelKind::kFullCentroidal),
-                         [](const auto& info) {
-                           return info.param == CentroidalModelKind::kSingleRigidBody ? "Srbd"
-                                                                                      : "Full";
-                         });
+INSTANTIATE_TEST_SUITE_P(Kinds, LocomotionPlanTest, test::kModelKinds, test::modelKindName);
 
 }  // namespace
 }  // namespace legged_nmpc

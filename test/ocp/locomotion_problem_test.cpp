@@ -372,13 +372,7 @@ TEST_P(LocomotionProblemTest, SwingPositionFeedbackAndMeasuredGround) {
   EXPECT_NEAR(e(6), vz - (problem.swingVelocityReference(0)(kRF) + 20.0 * (z_ref - z_rf)), 1e-9);
 }
 
-INSTANTIATE_TEST_SUITE_P(Kinds, LocomotionProblemTest,
-                         ::testing::Values(CentroidalModelKind::kSingleRigidBody,
-                                           CentroidalModelKind::kFullCentroidal),
-                         [](const auto& info) {
-                           return info.param == CentroidalModelKind::kSingleRigidBody ? "Srbd"
-                                                                                      : "Full";
-                         });
+INSTANTIATE_TEST_SUITE_P(Kinds, LocomotionProblemTest, test::kModelKinds, test::modelKindName);
 
 }  // namespace
 }  // namespace legged_nmpc

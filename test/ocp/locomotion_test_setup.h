@@ -3,6 +3,8 @@
 /// Shared set-up of the locomotion OCP tests: the ANYmal C model, task and gaits from the
 /// source tree, and finite-difference helpers.
 
+#include <gtest/gtest.h>
+
 #include <Eigen/Core>
 #include <functional>
 #include <random>
@@ -11,6 +13,7 @@
 #include "legged_nmpc/model/leg_frames.h"
 #include "legged_nmpc/model/robot_model.h"
 #include "legged_nmpc/model/model.h"
+#include "legged_nmpc/ocp/centroidal_dynamics.h"
 #include "legged_nmpc/ocp/gait.h"
 #include "legged_nmpc/ocp/gait_schedule.h"
 #include "legged_nmpc/ocp/task_settings.h"
@@ -60,6 +63,16 @@ inline Eigen::MatrixXd numericalJacobian(
 inline double relativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   const double scale = std::max(1.0, b.cwiseAbs().maxCoeff());
   return (a - b).cwiseAbs().maxCoeff() / scale;
+}
+
+/// Both centroidal models, for INSTANTIATE_TEST_SUITE_P(Kinds, Suite, kModelKinds, modelKindName).
+inline const auto kModelKinds = ::testing::Values(CentroidalModelKind::kSingleRigidBody,
+                                                  CentroidalModelKind::kFullCentroidal);
+
+/// Test-name suffix of a model kind: "Srbd" or "Full".
+inline std::string modelKindName(
+    const ::testing::TestParamInfo<CentroidalModelKind>& info) {
+  return info.param == CentroidalModelKind::kSingleRigidBody ? "Srbd" : "Full";
 }
 
 }  // namespace legged_nmpc::test
