@@ -50,6 +50,7 @@
 #include <vector>
 
 #include "conversions.h"
+#include "node_main.h"
 #include "mpc_markers.h"
 #include "legged_nmpc/control/wbc_settings.h"
 #include "legged_nmpc/control/whole_body_controller.h"
@@ -371,15 +372,5 @@ class MpcNode {
 }  // namespace legged_nmpc
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "mpc");
-  ros::NodeHandle nh;
-  ros::NodeHandle pnh("~");
-  try {
-    legged_nmpc::MpcNode node(nh, pnh);
-    ros::spin();
-  } catch (const std::exception& e) {
-    ROS_FATAL("mpc: %s", e.what());
-    return 1;
-  }
-  return 0;
+  return legged_nmpc::runNode<legged_nmpc::MpcNode>(argc, argv, "mpc");
 }

@@ -50,6 +50,7 @@
 #include <vector>
 
 #include "conversions.h"
+#include "node_main.h"
 #include "legged_nmpc/model/leg_frames.h"
 #include "legged_nmpc/sim/mujoco_sim.h"
 
@@ -349,15 +350,7 @@ class MujocoSimNode {
 }  // namespace legged_nmpc
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "mujoco_sim");
-  ros::NodeHandle nh;
-  ros::NodeHandle pnh("~");
-  try {
-    legged_nmpc::MujocoSimNode node(nh, pnh);
-    node.run();
-  } catch (const std::exception& e) {
-    ROS_FATAL("mujoco_sim: %s", e.what());
-    return 1;
-  }
-  return 0;
+  using legged_nmpc::MujocoSimNode;
+  return legged_nmpc::runNode<MujocoSimNode>(argc, argv, "mujoco_sim",
+                                             [](MujocoSimNode& node) { node.run(); });
 }

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "legged_nmpc/runner/run_metrics.h"
+#include "node_main.h"
 
 namespace legged_nmpc {
 namespace {
@@ -141,10 +142,5 @@ class RunMonitor {
 }  // namespace legged_nmpc
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "run_monitor");
-  ros::NodeHandle nh;
-  ros::NodeHandle pnh("~");
-  legged_nmpc::RunMonitor monitor(nh, pnh);
-  ros::spin();
-  return 0;
+  return legged_nmpc::runNode<legged_nmpc::RunMonitor>(argc, argv, "run_monitor");
 }

@@ -37,6 +37,7 @@
 #include <vector>
 
 #include "conversions.h"
+#include "node_main.h"
 #include "legged_nmpc/control/wbc_settings.h"
 #include "legged_nmpc/control/whole_body_controller.h"
 #include "legged_nmpc/model/leg_frames.h"
@@ -286,15 +287,5 @@ class WbcNode {
 }  // namespace legged_nmpc
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "wbc");
-  ros::NodeHandle nh;
-  ros::NodeHandle pnh("~");
-  try {
-    legged_nmpc::WbcNode node(nh, pnh);
-    ros::spin();
-  } catch (const std::exception& e) {
-    ROS_FATAL("wbc: %s", e.what());
-    return 1;
-  }
-  return 0;
+  return legged_nmpc::runNode<legged_nmpc::WbcNode>(argc, argv, "wbc");
 }
