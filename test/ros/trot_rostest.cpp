@@ -264,6 +264,9 @@ TEST_F(ThroughRos, WbcGoesToSafeModeWhenTheMpcDies) {
       EXPECT_LT(t, stand_time_) << "safe mode while the mpc runs";
     }
   }
+  // The simulator does not wait for the mpc, so sim time runs on while `rosnode kill` works
+  // (seconds of wall time on a loaded machine): the mpc dies somewhere in [t_request, t_kill].
+  const double t_request = rec_->now();
   ASSERT_EQ(std::system("rosnode kill /mpc > /dev/null"), 0);
   const double t_kill = rec_->now();
   ASSERT_TRUE(rec_->waitForTime(t_kill + 3.0, wall_timeout_)) << "sim stuck at " << rec_->now();
@@ -274,7 +277,7 @@ TEST_F(ThroughRos, WbcGoesToSafeModeWhenTheMpcDies) {
   // The last policy started at or before t_kill; it is stale at most max_policy_age after its
   // start (or policy_validity after its end).
   EXPECT_LE(safe_since, t_kill + std::max(wbc.max_policy_age, wbc.policy_validity) + 1e-3);
-  EXPECT_GE(safe_since, t_kill - 0.1);
+  EXPECT_GE(safe_since, t_request) << "safe mode before the kill was requested";
   EXPECT_EQ(rec_->safe_entries_.size(), entries_before + 1) << "it stays in safe mode";
 }
 
