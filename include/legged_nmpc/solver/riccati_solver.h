@@ -25,7 +25,6 @@
 ///
 /// Lifecycle: RiccatiSolver(dims) allocates; solve() allocates nothing.
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
@@ -35,6 +34,7 @@
 #include "legged_nmpc/solver/lq_problem.h"
 #include "legged_nmpc/solver/lq_solution.h"
 #include "legged_nmpc/solver/qp_status.h"
+#include "legged_nmpc/solver/small_kernels.h"
 
 namespace legged_nmpc {
 
@@ -73,10 +73,12 @@ class RiccatiSolver {
     int nx_max = 1, nu_max = 0;
     for (int n : dims.nx) nx_max = std::max(nx_max, n);
     for (int n : dims.nu) nu_max = std::max(nu_max, n);
-    ws_.PBA.setZero(nx_max, nu_max + nx_max);
+    ws_.KtT.setZero(nx_max, std::max(nu_max, 1));
+    ws_.T.setZero(nu_max + nx_max, nx_max);
+    ws_.G.setZero(nu_max + nx_max, nx_max);
     ws_.W.setZero(nu_max + nx_max, nu_max + nx_max);
     ws_.w.setZero(nu_max + nx_max);
-    ws_.L.setZero(nu_max, nu_max);
+    ws_.L.setZero(nu_max + nx_max, std::max(nu_max, 1));
     ws_.ux.setZero(nu_max + nx_max);
     ws_.Pb.setZero(nx_max);
     ws_.vec.setZero(nu_max + nx_max);
@@ -255,10 +257,12 @@ class RiccatiSolver {
   // Scratch shared by all stages (sized for the largest): per-stage copies would push the
   // working set out of cache. Only the gains of the rotated problem persist per stage.
   struct Workspace {
-    Eigen::MatrixXd PBA;  // nx_next x (m + nx): P_{k+1} [B~ A~]
+    Eigen::MatrixXd KtT;  // nx x m: K~^T
+    Eigen::MatrixXd T;    // (m + nx) x nx_next: [B~ A~]^T
+    Eigen::MatrixXd G;    // (m + nx) x nx_next: T P_{k+1}
     Eigen::MatrixXd W;    // (m + nx)^2, lower: H + BA^T P BA; Cholesky in W_uu; Z^T in W_xu
     Eigen::VectorXd w;    // m + nx
-    Eigen::MatrixXd L;    // m x m: copy of W_uu for regularization retries
+    Eigen::MatrixXd L;    // (m + nx) x m: copy of [W_uu; W_xu] for regularization retries
     Eigen::VectorXd ux;   // nu + nx
     Eigen::VectorXd Pb;   // nx_next
     Eigen::VectorXd vec;  // nu + nx
@@ -279,41 +283,48 @@ class RiccatiSolver {
     const Eigen::VectorXd& p_next = sol.p[k + 1];
     const auto BA = ps.BA.leftCols(d);
 
-    auto PBA = ws.PBA.topLeftCorner(ps.nx_next, d);
-    PBA.noalias() = P_next * BA;
+    const int n1 = ps.nx_next;
+
+    // W = H + T (T P)^T with T = BA^T, so that both products have a column-major left factor
+    // with contiguous columns (small_kernels.h); G = T P = (P BA)^T.
+    auto T = ws.T.topLeftCorner(d, n1);
+    T = BA.transpose();
+    auto G = ws.G.topLeftCorner(d, n1);
+    kernels::gemmNT<kernels::Part::kFull, kernels::Op::kAssign>(
+        d, n1, n1, T.data(), ldOf(ws.T), P_next.data(), ldOf(P_next), G.data(), ldOf(ws.G));
     auto W = ws.W.topLeftCorner(d, d);
-    W.triangularView<Eigen::Lower>() = ps.H.topLeftCorner(d, d);
-    W.triangularView<Eigen::Lower>() += BA.transpose() * PBA;
-    auto Pb = ws.Pb.head(ps.nx_next);
+    kernels::gemmNT<kernels::Part::kLower, kernels::Op::kAdd>(d, d, n1, T.data(), ldOf(ws.T),
+                                                              G.data(), ldOf(ws.G), ps.H.data(),
+                                                              ldOf(ps.H), W.data(), ldOf(ws.W));
+    auto Pb = ws.Pb.head(n1);
     Pb = p_next;
     Pb.noalias() += P_next * ps.b;
     auto w = ws.w.head(d);
     w = ps.h.head(d);
-    w.noalias() += BA.transpose() * Pb;
+    w.noalias() += T * Pb;
     double c = sol.value_constant[k + 1] + ps.c + ps.b.dot(p_next) + 0.5 * ps.b.dot(Pb - p_next);
 
     Eigen::MatrixXd& P = sol.P[k];
     auto p = sol.p[k].head(nx);
     if (m > 0) {
-      auto Wuu = W.topLeftCorner(m, m);
-      const QpStatus s = factorInputHessian(Wuu, ws.L.topLeftCorner(m, m));
+      // One left-looking Cholesky of the panel [W_uu; W_xu]: L in W_uu, Z^T = W_xu L^-T below.
+      const QpStatus s = factorInputPanel(d, m);
       if (s != QpStatus::kSuccess) return s;
-      const auto L = Wuu.triangularView<Eigen::Lower>();
-      auto Zt = W.block(m, 0, nx, m);  // W_xu = G^T  ->  Z^T = G^T L^-T
-      L.transpose().solveInPlace<Eigen::OnTheRight>(Zt);
+      const auto L = W.topLeftCorner(m, m).triangularView<Eigen::Lower>();
+      auto Zt = W.block(m, 0, nx, m);
       auto z = w.head(m);
       L.solveInPlace(z);
-      // K~ = -L^-T Z = -(Z^T L^-1)^T: solved on the right on a copy of Z^T (nx x m), which is
-      // ~2.5x faster in Eigen than the left solve with m x nx right-hand sides.
-      auto KtT = ws.PBA.topLeftCorner(nx, m);  // PBA is consumed
+      // K~ = -L^-T Z = -(Z^T L^-1)^T: a right-side solve on a copy of Z^T (nx x m), by columns.
+      auto KtT = ws.KtT.topLeftCorner(nx, m);
       KtT = Zt;
-      L.solveInPlace<Eigen::OnTheRight>(KtT);
+      kernels::solveRightLower(nx, m, W.data(), ldOf(ws.W), KtT.data(), ldOf(ws.KtT));
       gk.KK.bottomRows(m) = -KtT.transpose();
       auto kt = gk.kk.tail(m);
       kt = -z;
       L.transpose().solveInPlace(kt);
-      P.triangularView<Eigen::Lower>() = W.bottomRightCorner(nx, nx);
-      P.selfadjointView<Eigen::Lower>().rankUpdate(Zt, -1.0);
+      kernels::gemmNT<kernels::Part::kLower, kernels::Op::kSubtract>(
+          nx, nx, m, Zt.data(), ldOf(ws.W), Zt.data(), ldOf(ws.W),
+          W.bottomRightCorner(nx, nx).data(), ldOf(ws.W), P.data(), ldOf(P));
       p = w.tail(nx);
       p.noalias() -= Zt * z;
       c -= 0.5 * z.squaredNorm();
@@ -326,22 +337,21 @@ class RiccatiSolver {
     return QpStatus::kSuccess;
   }
 
-  // Cholesky of W_uu in place (lower); on failure retries on W_uu + rho I (see file comment).
-  template <typename Block, typename Scratch>
-  QpStatus factorInputHessian(Block Wuu, Scratch backup) {
-    backup.template triangularView<Eigen::Lower>() = Wuu;
-    {
-      Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(Wuu);
-      if (llt.info() == Eigen::Success) return QpStatus::kSuccess;
-    }
+  // Cholesky of the input panel [W_uu; W_xu] (first m columns of ws_.W, d rows) in place; if
+  // W_uu is not positive definite, retries on W_uu + rho I (see the file comment).
+  QpStatus factorInputPanel(int d, int m) {
+    double* panel = ws_.W.data();
+    const int ld = ldOf(ws_.W);
+    auto backup = ws_.L.topLeftCorner(d, m);
+    backup = ws_.W.topLeftCorner(d, m);
+    if (kernels::choleskyPanel(d, m, panel, ld)) return QpStatus::kSuccess;
+    if (!backup.allFinite()) return QpStatus::kNumericalFailure;
     const double scale = std::max(1.0, backup.diagonal().cwiseAbs().maxCoeff());
-    if (!std::isfinite(scale)) return QpStatus::kNumericalFailure;
     for (double rho = settings_.regularization_initial * scale;
          rho <= settings_.regularization_max * scale; rho *= settings_.regularization_growth) {
-      Wuu.template triangularView<Eigen::Lower>() = backup;
-      Wuu.diagonal().array() += rho;
-      Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(Wuu);
-      if (llt.info() == Eigen::Success) {
+      ws_.W.topLeftCorner(d, m) = backup;
+      ws_.W.diagonal().head(m).array() += rho;
+      if (kernels::choleskyPanel(d, m, panel, ld)) {
         ++info_.num_regularized_stages;
         info_.max_regularization = std::max(info_.max_regularization, rho);
         return QpStatus::kSuccess;
@@ -349,6 +359,8 @@ class RiccatiSolver {
     }
     return QpStatus::kNotPositiveDefinite;
   }
+
+  static int ldOf(const Eigen::MatrixXd& M) { return static_cast<int>(M.outerStride()); }
 
   static void symmetrizeFromLower(Eigen::MatrixXd& P) {
     const Eigen::Index n = P.rows();
