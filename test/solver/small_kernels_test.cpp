@@ -13,6 +13,7 @@ namespace {
 
 using kernels::Op;
 using kernels::Part;
+using kernels::Right;
 
 Eigen::MatrixXd randomMatrix(int rows, int cols, std::mt19937& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
@@ -24,17 +25,22 @@ Eigen::MatrixXd randomMatrix(int rows, int cols, std::mt19937& rng) {
 // C = C0 op X Y^T on blocks of larger matrices (leading dimensions != rows), every tile path
 // (8-, 4- and 1-row tiles; 1..4-column blocks), against Eigen; entries outside the written part
 // must be untouched.
-template <Part kPart, Op kOp>
+// kR = kNT: C op X Y^T with Y stored n x k; kNN: C op X B with B stored k x n.
+template <Part kPart, Op kOp, Right kR = Right::kNT>
 void checkAgainstEigen(int m, int n, int k, std::mt19937& rng) {
-  const Eigen::MatrixXd Xs = randomMatrix(m + 3, k + 1, rng), Ys = randomMatrix(n + 2, k + 2, rng);
+  const Eigen::MatrixXd Xs = randomMatrix(m + 3, k + 1, rng);
+  const Eigen::MatrixXd Ys = kR == Right::kNT ? randomMatrix(n + 2, k + 2, rng)
+                                              : randomMatrix(k + 2, n + 2, rng);
   const Eigen::MatrixXd C0 = randomMatrix(m + 5, n + 1, rng);
   const auto X = Xs.block(1, 1, m, k);
-  const auto Y = Ys.block(2, 0, n, k);
+  const auto Y = kR == Right::kNT ? Ys.block(2, 0, n, k) : Ys.block(2, 0, k, n);
   Eigen::MatrixXd C = C0;
-  kernels::gemmNT<kPart, kOp>(m, n, k, X.data(), static_cast<int>(Xs.outerStride()), Y.data(),
-                              static_cast<int>(Ys.outerStride()), C.block(2, 1, m, n).data(),
-                              static_cast<int>(C.outerStride()));
-  const Eigen::MatrixXd product = X * Y.transpose();
+  kernels::gemm<kPart, kOp, kR>(m, n, k, X.data(), static_cast<int>(Xs.outerStride()), Y.data(),
+                                static_cast<int>(Ys.outerStride()), C.block(2, 1, m, n).data(),
+                                static_cast<int>(C.outerStride()), C.block(2, 1, m, n).data(),
+                                static_cast<int>(C.outerStride()));
+  const Eigen::MatrixXd product =
+      kR == Right::kNT ? Eigen::MatrixXd(X * Y.transpose()) : Eigen::MatrixXd(X * Y);
   for (int j = 0; j < C.cols(); ++j) {
     for (int i = 0; i < C.rows(); ++i) {
       const int bi = i - 2, bj = j - 1;
@@ -60,6 +66,9 @@ TEST(SmallKernels, GemmNtMatchesEigenForAllTileShapes) {
         checkAgainstEigen<Part::kFull, Op::kAssign>(m, n, k, rng);
         checkAgainstEigen<Part::kFull, Op::kAdd>(m, n, k, rng);
         checkAgainstEigen<Part::kFull, Op::kSubtract>(m, n, k, rng);
+        checkAgainstEigen<Part::kFull, Op::kAssign, Right::kNN>(m, n, k, rng);
+        checkAgainstEigen<Part::kFull, Op::kAdd, Right::kNN>(m, n, k, rng);
+        checkAgainstEigen<Part::kFull, Op::kSubtract, Right::kNN>(m, n, k, rng);
       }
     }
   }
@@ -72,6 +81,7 @@ TEST(SmallKernels, GemmNtLowerMatchesEigenOnTheLowerTriangle) {
       checkAgainstEigen<Part::kLower, Op::kAdd>(n, n, k, rng);
       checkAgainstEigen<Part::kLower, Op::kSubtract>(n, n, k, rng);
       checkAgainstEigen<Part::kLower, Op::kAssign>(n, n, k, rng);
+      checkAgainstEigen<Part::kLower, Op::kSubtract, Right::kNN>(n, n, k, rng);
     }
   }
 }

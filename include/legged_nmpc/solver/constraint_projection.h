@@ -58,6 +58,7 @@
 
 #include "legged_nmpc/solver/lq_problem.h"
 #include "legged_nmpc/solver/qp_status.h"
+#include "legged_nmpc/solver/small_kernels.h"
 
 namespace legged_nmpc {
 
@@ -133,6 +134,8 @@ struct ProjectionScratch {
     Rhat_Shat.setZero(nu, nu + nx);
     M.setZero(nc_cap, nx);
     N.setZero(nx, nx);
+    QGt.setZero(nu, nu);
+    KzT.setZero(nx, std::max(nc_cap, 1));
     work.setZero(std::max(nu, nx) + 1);
   }
   Eigen::MatrixXd Bhat;       ///< nx_next x nu: B Qu (rotated order).
@@ -140,6 +143,8 @@ struct ProjectionScratch {
   Eigen::MatrixXd Rhat_Shat;  ///< nu x (nu + nx): Qu^T [R Qu, S] = [Rhat, Shat].
   Eigen::MatrixXd M;          ///< nc x nx: Mz.
   Eigen::MatrixXd N;          ///< nx x nx: Kz^T Mz.
+  Eigen::MatrixXd QGt;        ///< nG x nG: QG^T (a left factor with contiguous columns).
+  Eigen::MatrixXd KzT;        ///< nx x nz: Kz^T (likewise).
   Eigen::VectorXd work;       ///< max(nu, nx) + 1.
 };
 
@@ -171,6 +176,9 @@ class ConstraintProjection {
   /// The same with a caller-owned @p sc (from makeScratch()): calls for distinct stages k with
   /// distinct scratch objects may run concurrently (each writes only projected(k) and @p sc).
   QpStatus projectStage(const LqStage& stage, int k, ProjectionScratch& sc) {
+    using kernels::ld;
+    using kernels::Op;
+    using kernels::Part;
     ProjectedStage& ps = stages_[static_cast<std::size_t>(k)];
     const int nx = ps.nx, nu = ps.nu;
     const int nc = stage.numConstraints();
@@ -248,15 +256,21 @@ class ConstraintProjection {
     if (nG == 0) Rhat_Shat = RQ_S;
     if (nG > 0) {
       const auto QG = ps.QG.topLeftCorner(nG, nG);
+      const int ldq = ld(ps.QG), ldrq = ld(sc.RQ_S), ldrs = ld(sc.Rhat_Shat);
       // Column blocks of R Qu and B Qu (scratch: Rhat_Shat and BA are fully rewritten below).
       auto tmp_r = Rhat_Shat.leftCols(nG);
-      tmp_r.noalias() = RQ_S.middleCols(ns, nG) * QG;
+      kernels::gemmNN<Part::kFull, Op::kAssign>(nu, nG, nG, &RQ_S(0, ns), ldrq, QG.data(), ldq,
+                                                tmp_r.data(), ldrs);
       RQ_S.middleCols(ns, nG) = tmp_r;
       auto tmp_b = ps.BA.leftCols(nG);  // BA is written after Bhat is final
-      tmp_b.noalias() = Bhat.middleCols(ns, nG) * QG;
+      kernels::gemmNN<Part::kFull, Op::kAssign>(ps.nx_next, nG, nG, &Bhat(0, ns), ld(sc.Bhat),
+                                                QG.data(), ldq, tmp_b.data(), ld(ps.BA));
       Bhat.middleCols(ns, nG) = tmp_b;
       Rhat_Shat.topRows(ns) = RQ_S.topRows(ns);
-      Rhat_Shat.middleRows(ns, nG).noalias() = QG.transpose() * RQ_S.middleRows(ns, nG);
+      auto QGt = sc.QGt.topLeftCorner(nG, nG);
+      QGt = QG.transpose();
+      kernels::gemmNN<Part::kFull, Op::kAssign>(nG, nu + nx, nG, QGt.data(), ld(sc.QGt),
+                                                &RQ_S(ns, 0), ldrq, &Rhat_Shat(ns, 0), ldrs);
       Rhat_Shat.bottomRows(nu - ns - nG) = RQ_S.bottomRows(nu - ns - nG);
       rotateTransposeInPlace(ps, rhat);
     }
@@ -271,30 +285,36 @@ class ConstraintProjection {
     // product below shrinks to the nz = nc - z0 remaining rows (8 of 14 in a trot stage).
     const int z0 = ps.khat_zero_rows, nz = nc - z0;
     const auto Kz = Khat.bottomRows(nz);
+    auto KzT = sc.KzT.topLeftCorner(nx, nz);
+    KzT = Kz.transpose();
+    const int ldk = ld(ps.Khat), ldkt = ld(sc.KzT), ldrs = ld(sc.Rhat_Shat), ldh = ld(ps.H);
 
-    // Dynamics: [B~ A~], b~.
+    // Dynamics: [B~ A~], b~ (A~ = A + Bhat1_z Kz).
     ps.BA.leftCols(m) = Bhat.rightCols(m);
     auto At = ps.BA.middleCols(m, nx);
-    At = stage.A;
-    At.noalias() += Bhat1.rightCols(nz) * Kz;
+    kernels::gemmNN<Part::kFull, Op::kAdd>(ps.nx_next, nx, nz, &Bhat(0, z0), ld(sc.Bhat),
+                                           &ps.Khat(z0, 0), ldk, stage.A.data(), ld(stage.A),
+                                           At.data(), ld(ps.BA));
     ps.b = stage.b;
     ps.b.noalias() += Bhat1 * khat;
 
     // Cost. H = [R~ S~; S~^T Q~] (lower), h = [r~; q~].
     ps.H.topLeftCorner(m, m).triangularView<Eigen::Lower>() = Rhat22;
-    auto St_T = ps.H.block(m, 0, nx, m);  // S~^T
+    auto St_T = ps.H.block(m, 0, nx, m);  // S~^T = Shat2^T + Kz^T Rhat21_z^T
     St_T = Shat2.transpose();
-    St_T.noalias() += Kz.transpose() * Rhat21.rightCols(nz).transpose();
-    // Q~ = Q + Kz^T Mz + Mz^T Kz with Mz = Shat1_z + 1/2 Rhat11_zz Kz: one full nx x nx GEMM
+    kernels::gemmNT<Part::kFull, Op::kAdd>(nx, m, nz, KzT.data(), ldkt, &Rhat_Shat(nc, z0), ldrs,
+                                           St_T.data(), ldh);
+    // Q~ = Q + Kz^T Mz + Mz^T Kz with Mz = Shat1_z + 1/2 Rhat11_zz Kz: one full nx x nx product
     // N = Kz^T Mz (faster than two triangular products), then the lower triangle of N + N^T.
     auto Mz = sc.M.topLeftCorner(nz, nx);
-    Mz.noalias() = Rhat11.bottomRightCorner(nz, nz) * Kz;  // (no scalar factor inside the
-    Mz = Shat1.bottomRows(nz) + 0.5 * Mz;  // product: for nz = 1 Eigen's gemv path would copy a
-                                           // scaled operand to the heap)
+    kernels::gemmNN<Part::kFull, Op::kAssign>(nz, nx, nz, &Rhat_Shat(z0, z0), ldrs,
+                                              &ps.Khat(z0, 0), ldk, Mz.data(), ld(sc.M));
+    Mz = Shat1.bottomRows(nz) + 0.5 * Mz;
     auto Qt = ps.H.block(m, m, nx, nx);
     auto N = sc.N.topLeftCorner(nx, nx);
     if (nz > 0) {
-      N.noalias() = Kz.transpose() * Mz;
+      kernels::gemmNN<Part::kFull, Op::kAssign>(nx, nx, nz, KzT.data(), ldkt, Mz.data(),
+                                                ld(sc.M), N.data(), ld(sc.N));
       Qt.triangularView<Eigen::Lower>() = stage.Q + N + N.transpose();
     } else {
       Qt.triangularView<Eigen::Lower>() = stage.Q;
@@ -308,7 +328,7 @@ class ConstraintProjection {
     Rk_r.noalias() += Rhat11 * khat;     // = rhat1 + Rhat11 khat
     auto qt = ps.h.segment(m, nx);
     qt = stage.q;
-    qt.noalias() += Kz.transpose() * Rk_r.tail(nz);
+    qt.noalias() += KzT * Rk_r.tail(nz);
     qt.noalias() += Shat1.transpose() * khat;
     // c~ = 1/2 khat^T Rhat11 khat + rhat1^T khat = 1/2 khat^T (Rk_r + rhat1).
     ps.c = 0.5 * (khat.dot(Rk_r) + c_lin);

@@ -290,12 +290,14 @@ class RiccatiSolver {
     auto T = ws.T.topLeftCorner(d, n1);
     T = BA.transpose();
     auto G = ws.G.topLeftCorner(d, n1);
-    kernels::gemmNT<kernels::Part::kFull, kernels::Op::kAssign>(
-        d, n1, n1, T.data(), ldOf(ws.T), P_next.data(), ldOf(P_next), G.data(), ldOf(ws.G));
+    using kernels::ld;
+    using kernels::Op;
+    using kernels::Part;
+    kernels::gemmNT<Part::kFull, Op::kAssign>(d, n1, n1, T.data(), ld(ws.T), P_next.data(),
+                                              ld(P_next), G.data(), ld(ws.G));
     auto W = ws.W.topLeftCorner(d, d);
-    kernels::gemmNT<kernels::Part::kLower, kernels::Op::kAdd>(d, d, n1, T.data(), ldOf(ws.T),
-                                                              G.data(), ldOf(ws.G), ps.H.data(),
-                                                              ldOf(ps.H), W.data(), ldOf(ws.W));
+    kernels::gemmNT<Part::kLower, Op::kAdd>(d, d, n1, T.data(), ld(ws.T), G.data(), ld(ws.G),
+                                            ps.H.data(), ld(ps.H), W.data(), ld(ws.W));
     auto Pb = ws.Pb.head(n1);
     Pb = p_next;
     Pb.noalias() += P_next * ps.b;
@@ -317,14 +319,14 @@ class RiccatiSolver {
       // K~ = -L^-T Z = -(Z^T L^-1)^T: a right-side solve on a copy of Z^T (nx x m), by columns.
       auto KtT = ws.KtT.topLeftCorner(nx, m);
       KtT = Zt;
-      kernels::solveRightLower(nx, m, W.data(), ldOf(ws.W), KtT.data(), ldOf(ws.KtT));
+      kernels::solveRightLower(nx, m, W.data(), ld(ws.W), KtT.data(), ld(ws.KtT));
       gk.KK.bottomRows(m) = -KtT.transpose();
       auto kt = gk.kk.tail(m);
       kt = -z;
       L.transpose().solveInPlace(kt);
-      kernels::gemmNT<kernels::Part::kLower, kernels::Op::kSubtract>(
-          nx, nx, m, Zt.data(), ldOf(ws.W), Zt.data(), ldOf(ws.W),
-          W.bottomRightCorner(nx, nx).data(), ldOf(ws.W), P.data(), ldOf(P));
+      kernels::gemmNT<Part::kLower, Op::kSubtract>(nx, nx, m, Zt.data(), ld(ws.W), Zt.data(),
+                                                   ld(ws.W), W.bottomRightCorner(nx, nx).data(),
+                                                   ld(ws.W), P.data(), ld(P));
       p = w.tail(nx);
       p.noalias() -= Zt * z;
       c -= 0.5 * z.squaredNorm();
@@ -341,7 +343,7 @@ class RiccatiSolver {
   // W_uu is not positive definite, retries on W_uu + rho I (see the file comment).
   QpStatus factorInputPanel(int d, int m) {
     double* panel = ws_.W.data();
-    const int ld = ldOf(ws_.W);
+    const int ld = kernels::ld(ws_.W);
     auto backup = ws_.L.topLeftCorner(d, m);
     backup = ws_.W.topLeftCorner(d, m);
     if (kernels::choleskyPanel(d, m, panel, ld)) return QpStatus::kSuccess;
@@ -359,8 +361,6 @@ class RiccatiSolver {
     }
     return QpStatus::kNotPositiveDefinite;
   }
-
-  static int ldOf(const Eigen::MatrixXd& M) { return static_cast<int>(M.outerStride()); }
 
   static void symmetrizeFromLower(Eigen::MatrixXd& P) {
     const Eigen::Index n = P.rows();

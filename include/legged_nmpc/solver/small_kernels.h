@@ -3,7 +3,8 @@
 /// Dense kernels for the small matrices of the Riccati recursion (sizes ~10..50), where Eigen's
 /// general products lose time to packing, dispatch and remainder handling.
 ///
-/// - gemmNT: C = C_in op X Y^T (op: =, +, -) with X and Y column-major, full or lower triangle.
+/// - gemmNT / gemmNN: C = C_in op X Y^T / C_in op X B (op: =, +, -), all column-major, full or
+///   lower triangle.
 ///   Register-blocked in 8 x 4 tiles of C: per k, two vector loads of a column of X and four
 ///   broadcasts of Y's entries, eight fused multiply-adds into eight accumulators that stay in
 ///   registers for the whole k loop. Rows are processed in tiles of 8, then 4; 1..3 rows left
@@ -34,12 +35,29 @@ inline void load4(Vec4& v, const double* p) { std::memcpy(&v, p, sizeof(v)); }
 inline void store4(double* p, const Vec4& v) { std::memcpy(p, &v, sizeof(v)); }
 #endif
 
+/// The right factor of a product: C op X Y^T with Y (n x k) column-major (kNT), or C op X B with
+/// B (k x n) column-major (kNN). Either way the kernel reads one entry per (column j, k index p).
+enum class Right { kNT, kNN };
+
+/// The leading dimension (outer stride) of an Eigen column-major matrix or block, as the kernels
+/// take it.
+template <typename Matrix>
+inline int ld(const Matrix& m) {
+  return static_cast<int>(m.outerStride());
+}
+
 /// Which part of C a product updates.
 enum class Part { kFull, kLower };
 /// How the product goes into C: C = P, C += P or C -= P.
 enum class Op { kAssign, kAdd, kSubtract };
 
 namespace detail {
+
+// Entry (column j, index p) of the right factor with leading dimension ld.
+template <Right kR>
+inline double rightAt(const double* y, int ld, int j, int p) {
+  return kR == Right::kNT ? y[j + p * ld] : y[p + j * ld];
+}
 
 #ifdef LEGGED_NMPC_HAS_VECTOR_EXTENSIONS
 // Stores 4 entries of C at c: the product p combined with C_in at c_in.
@@ -60,7 +78,7 @@ inline void update4(double* c, const double* c_in, const Vec4& p) {
 }
 
 // C(i:i+8, j:j+NC) = C_in op X(i:i+8, :) Y(j:j+NC, :)^T.
-template <int NC, Op kOp>
+template <int NC, Op kOp, Right kR>
 inline void tile8(int k, const double* x, int ldx, const double* y, int ldy, double* c,
                   int ldc, const double* ci, int ldi) {
   Vec4 acc0[NC], acc1[NC];
@@ -69,9 +87,9 @@ inline void tile8(int k, const double* x, int ldx, const double* y, int ldy, dou
     Vec4 a0, a1;
     load4(a0, x + p * ldx);
     load4(a1, x + p * ldx + 4);
-    const double* yp = y + p * ldy;
     for (int q = 0; q < NC; ++q) {
-      const Vec4 b = {yp[q], yp[q], yp[q], yp[q]};
+      const double yq = rightAt<kR>(y, ldy, q, p);
+      const Vec4 b = {yq, yq, yq, yq};
       acc0[q] += a0 * b;
       acc1[q] += a1 * b;
     }
@@ -85,7 +103,7 @@ inline void tile8(int k, const double* x, int ldx, const double* y, int ldy, dou
 }
 
 // C(i:i+4, j:j+NC) = C_in op X(i:i+4, :) Y(j:j+NC, :)^T.
-template <int NC, Op kOp>
+template <int NC, Op kOp, Right kR>
 inline void tile4(int k, const double* x, int ldx, const double* y, int ldy, double* c,
                   int ldc, const double* ci, int ldi) {
   Vec4 acc[NC];
@@ -93,8 +111,10 @@ inline void tile4(int k, const double* x, int ldx, const double* y, int ldy, dou
   for (int p = 0; p < k; ++p) {
     Vec4 a;
     load4(a, x + p * ldx);
-    const double* yp = y + p * ldy;
-    for (int q = 0; q < NC; ++q) acc[q] += a * Vec4{yp[q], yp[q], yp[q], yp[q]};
+    for (int q = 0; q < NC; ++q) {
+      const double yq = rightAt<kR>(y, ldy, q, p);
+      acc[q] += a * Vec4{yq, yq, yq, yq};
+    }
   }
   for (int q = 0; q < NC; ++q) {
     update4<kOp>(c + q * ldc, ci + q * ldi, acc[q]);
@@ -103,7 +123,7 @@ inline void tile4(int k, const double* x, int ldx, const double* y, int ldy, dou
 
 // The last r = 4 - first rows of the 4-row tile at x, c (rows first..3 of it are new; the rows
 // before were written by earlier tiles and are recomputed but not stored).
-template <int NC, Op kOp>
+template <int NC, Op kOp, Right kR>
 inline void tile4Tail(int first, int k, const double* x, int ldx, const double* y, int ldy,
                       double* c, int ldc, const double* ci, int ldi) {
   Vec4 acc[NC];
@@ -111,8 +131,10 @@ inline void tile4Tail(int first, int k, const double* x, int ldx, const double* 
   for (int p = 0; p < k; ++p) {
     Vec4 a;
     load4(a, x + p * ldx);
-    const double* yp = y + p * ldy;
-    for (int q = 0; q < NC; ++q) acc[q] += a * Vec4{yp[q], yp[q], yp[q], yp[q]};
+    for (int q = 0; q < NC; ++q) {
+      const double yq = rightAt<kR>(y, ldy, q, p);
+      acc[q] += a * Vec4{yq, yq, yq, yq};
+    }
   }
   for (int q = 0; q < NC; ++q) {
     double* cq = c + q * ldc;
@@ -126,51 +148,51 @@ inline void tile4Tail(int first, int k, const double* x, int ldx, const double* 
 #endif
 
 // C(i, j:j+nc) = C_in op X(i, :) Y(j:j+nc, :)^T, one row (also the portable fallback).
-template <Op kOp>
+template <Op kOp, Right kR>
 inline void tile1(int nc, int k, const double* x, int ldx, const double* y, int ldy, double* c,
                   int ldc, const double* ci, int ldi) {
   for (int q = 0; q < nc; ++q) {
     double acc = 0.0;
-    for (int p = 0; p < k; ++p) acc += x[p * ldx] * y[q + p * ldy];
+    for (int p = 0; p < k; ++p) acc += x[p * ldx] * rightAt<kR>(y, ldy, q, p);
     const double in = kOp == Op::kAssign ? 0.0 : ci[q * ldi];
     c[q * ldc] = kOp == Op::kAssign ? acc : kOp == Op::kAdd ? in + acc : in - acc;
   }
 }
 
 // Rows [i0, m) of the column block j..j+nc of C.
-template <Op kOp>
+template <Op kOp, Right kR>
 inline void columnBlock(int i0, int m, int nc, int k, const double* x, int ldx, const double* y,
                         int ldy, double* c, int ldc, const double* ci, int ldi) {
   int i = i0;
 #ifdef LEGGED_NMPC_HAS_VECTOR_EXTENSIONS
   for (; i + 8 <= m; i += 8) {
     switch (nc) {
-      case 4: tile8<4, kOp>(k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi); break;
-      case 3: tile8<3, kOp>(k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi); break;
-      case 2: tile8<2, kOp>(k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi); break;
-      default: tile8<1, kOp>(k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi); break;
+      case 4: tile8<4, kOp, kR>(k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi); break;
+      case 3: tile8<3, kOp, kR>(k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi); break;
+      case 2: tile8<2, kOp, kR>(k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi); break;
+      default: tile8<1, kOp, kR>(k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi); break;
     }
   }
   for (; i + 4 <= m; i += 4) {
     switch (nc) {
-      case 4: tile4<4, kOp>(k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi); break;
-      case 3: tile4<3, kOp>(k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi); break;
-      case 2: tile4<2, kOp>(k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi); break;
-      default: tile4<1, kOp>(k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi); break;
+      case 4: tile4<4, kOp, kR>(k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi); break;
+      case 3: tile4<3, kOp, kR>(k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi); break;
+      case 2: tile4<2, kOp, kR>(k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi); break;
+      default: tile4<1, kOp, kR>(k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi); break;
     }
   }
   if (i < m && m >= 4) {  // 1..3 rows left: the 4-row tile ending at row m, partly stored
     const int s = m - 4;
     switch (nc) {
-      case 4: tile4Tail<4, kOp>(i - s, k, x + s, ldx, y, ldy, c + s, ldc, ci + s, ldi); break;
-      case 3: tile4Tail<3, kOp>(i - s, k, x + s, ldx, y, ldy, c + s, ldc, ci + s, ldi); break;
-      case 2: tile4Tail<2, kOp>(i - s, k, x + s, ldx, y, ldy, c + s, ldc, ci + s, ldi); break;
-      default: tile4Tail<1, kOp>(i - s, k, x + s, ldx, y, ldy, c + s, ldc, ci + s, ldi); break;
+      case 4: tile4Tail<4, kOp, kR>(i - s, k, x + s, ldx, y, ldy, c + s, ldc, ci + s, ldi); break;
+      case 3: tile4Tail<3, kOp, kR>(i - s, k, x + s, ldx, y, ldy, c + s, ldc, ci + s, ldi); break;
+      case 2: tile4Tail<2, kOp, kR>(i - s, k, x + s, ldx, y, ldy, c + s, ldc, ci + s, ldi); break;
+      default: tile4Tail<1, kOp, kR>(i - s, k, x + s, ldx, y, ldy, c + s, ldc, ci + s, ldi); break;
     }
     return;
   }
 #endif
-  for (; i < m; ++i) tile1<kOp>(nc, k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi);
+  for (; i < m; ++i) tile1<kOp, kR>(nc, k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi);
 }
 
 }  // namespace detail
@@ -180,22 +202,44 @@ inline void columnBlock(int i0, int m, int nc, int k, const double* x, int ldx, 
 /// C += / -= X Y^T). Part::kLower (m == n) computes the lower triangle only, at the granularity of
 /// 4-column blocks: it also writes the entries above the diagonal inside the 4 x 4 diagonal
 /// blocks (with the same formula), and nothing else above the diagonal.
-template <Part kPart = Part::kFull, Op kOp = Op::kAdd>
-inline void gemmNT(int m, int n, int k, const double* x, int ldx, const double* y, int ldy,
-                   const double* c_in, int ldi, double* c, int ldc) {
+template <Part kPart = Part::kFull, Op kOp = Op::kAdd, Right kR = Right::kNT>
+inline void gemm(int m, int n, int k, const double* x, int ldx, const double* y, int ldy,
+                 const double* c_in, int ldi, double* c, int ldc) {
   for (int j = 0; j < n; j += 4) {
     const int nc = n - j < 4 ? n - j : 4;
     const int i0 = kPart == Part::kLower ? j : 0;
-    detail::columnBlock<kOp>(i0, m, nc, k, x, ldx, y + j, ldy, c + j * ldc, ldc,
-                             c_in + j * ldi, ldi);
+    const double* yj = kR == Right::kNT ? y + j : y + j * ldy;
+    detail::columnBlock<kOp, kR>(i0, m, nc, k, x, ldx, yj, ldy, c + j * ldc, ldc,
+                                 c_in + j * ldi, ldi);
   }
+}
+
+/// C = C_in op X Y^T (see gemm).
+template <Part kPart = Part::kFull, Op kOp = Op::kAdd>
+inline void gemmNT(int m, int n, int k, const double* x, int ldx, const double* y, int ldy,
+                   const double* c_in, int ldi, double* c, int ldc) {
+  gemm<kPart, kOp, Right::kNT>(m, n, k, x, ldx, y, ldy, c_in, ldi, c, ldc);
 }
 
 /// gemmNT in place: C op= X Y^T (kAssign: C = X Y^T).
 template <Part kPart = Part::kFull, Op kOp = Op::kAdd>
 inline void gemmNT(int m, int n, int k, const double* x, int ldx, const double* y, int ldy,
                    double* c, int ldc) {
-  gemmNT<kPart, kOp>(m, n, k, x, ldx, y, ldy, c, ldc, c, ldc);
+  gemm<kPart, kOp, Right::kNT>(m, n, k, x, ldx, y, ldy, c, ldc, c, ldc);
+}
+
+/// C = C_in op X B for B (k x n, ldb) column-major (see gemm).
+template <Part kPart = Part::kFull, Op kOp = Op::kAdd>
+inline void gemmNN(int m, int n, int k, const double* x, int ldx, const double* b, int ldb,
+                   const double* c_in, int ldi, double* c, int ldc) {
+  gemm<kPart, kOp, Right::kNN>(m, n, k, x, ldx, b, ldb, c_in, ldi, c, ldc);
+}
+
+/// gemmNN in place: C op= X B.
+template <Part kPart = Part::kFull, Op kOp = Op::kAdd>
+inline void gemmNN(int m, int n, int k, const double* x, int ldx, const double* b, int ldb,
+                   double* c, int ldc) {
+  gemm<kPart, kOp, Right::kNN>(m, n, k, x, ldx, b, ldb, c, ldc, c, ldc);
 }
 
 /// Cholesky of the leading m x m block of the column-major panel A (rows x m, rows >= m, leading
