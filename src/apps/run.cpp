@@ -103,6 +103,10 @@ int main(int argc, char** argv) {
                 m.max_abs_pitch, m.max_horizontal_drift);
     std::printf("  MPC solve p50/p99/max = %.2f / %.2f / %.2f ms, %d SQP failures of %d\n",
                 m.solve_p50, m.solve_p99, m.solve_max, m.sqp_failures, m.mpc_updates);
+    if (m.wbc_safe_mode_fraction > 0.0) {
+      std::printf("  WARNING: the WBC was in its safe mode (no usable policy) %.1f %% of the run\n",
+                  100.0 * m.wbc_safe_mode_fraction);
+    }
     std::printf("  wrote %s/metrics.json and %s/log.csv\n", out.c_str(), out.c_str());
     return m.fell ? 1 : 0;
   } catch (const std::exception& e) {

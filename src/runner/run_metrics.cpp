@@ -74,7 +74,7 @@ RunMetrics computeMetrics(const std::vector<RunSample>& samples, double wall_tim
   Eigen::Vector3d v_sum = Eigen::Vector3d::Zero(), e_sq_sum = Eigen::Vector3d::Zero();
   int window_samples = 0;
   std::vector<double> solve;
-  long saturated = 0;
+  long saturated = 0, safe_mode = 0;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const RunSample& s = samples[i];
     if (!m.fell) {
@@ -100,6 +100,7 @@ RunMetrics computeMetrics(const std::vector<RunSample>& samples, double wall_tim
                                   : s.friction_margin;
     }
     saturated += s.saturated_joints;
+    if (s.wbc_safe_mode) ++safe_mode;
     if (s.mpc_updated) {
       ++m.mpc_updates;
       solve.push_back(s.solve_ms);
@@ -133,6 +134,7 @@ RunMetrics computeMetrics(const std::vector<RunSample>& samples, double wall_tim
   m.solve_p99 = percentile(solve, 0.99);
   m.solve_max = solve.empty() ? 0.0 : *std::max_element(solve.begin(), solve.end());
   m.torque_saturation_fraction = static_cast<double>(saturated) / (12.0 * n);
+  m.wbc_safe_mode_fraction = static_cast<double>(safe_mode) / n;
   return m;
 }
 
@@ -165,7 +167,8 @@ std::string metricsToJson(const RunMetrics& m) {
   field("mpc_updates", std::to_string(m.mpc_updates));
   field("sqp_failures", std::to_string(m.sqp_failures));
   field("min_friction_margin", number(m.min_friction_margin));
-  field("torque_saturation_fraction", number(m.torque_saturation_fraction), true);
+  field("torque_saturation_fraction", number(m.torque_saturation_fraction));
+  field("wbc_safe_mode_fraction", number(m.wbc_safe_mode_fraction), true);
   return j + "}\n";
 }
 

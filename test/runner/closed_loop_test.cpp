@@ -113,6 +113,21 @@ TEST(ClosedLoopTest, NoisyRunsAreSeededAndDifferFromTheCleanRun) {
   for (const ClosedLoopResult* r : {&ra, &rc, &rd}) EXPECT_FALSE(r->metrics.fell);
 }
 
+// A latency longer than the MPC period (25 ms at 100 Hz): the solves in flight arrive one
+// after the other and the robot walks as with the default 10 ms (the latency model used to
+// postpone the pending policy at every solve, so none arrived: safe mode, standing still).
+TEST(ClosedLoopTest, TrotForwardWithALatencyLongerThanTheMpcPeriod) {
+  ClosedLoopConfig config = configOf("trot_forward");
+  config.mpc.latency_ms = 25.0;
+  ClosedLoop loop(config);
+  const RunMetrics m = loop.run().metrics;
+  std::printf("%s", metricsToJson(m).c_str());
+  EXPECT_FALSE(m.fell) << m.fall_reason << " at " << m.fall_time;
+  EXPECT_EQ(m.wbc_safe_mode_fraction, 0.0);
+  EXPECT_NEAR(m.mean_velocity.x(), 0.5, 0.05);
+  EXPECT_LT(std::abs(m.mean_velocity.y()), 0.1);
+}
+
 TEST(ClosedLoopTest, FixedLatencyRunsAreBitIdentical) {
   ClosedLoopConfig config = configOf("trot_forward");
   config.scenario.duration = 2.5;

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+#include <vector>
+
 namespace legged_nmpc {
 namespace {
 
@@ -29,14 +32,62 @@ TEST(PolicyDelayTest, APolicyBecomesActiveAfterItsDelay) {
   EXPECT_FALSE(d.hasPending());
 }
 
-TEST(PolicyDelayTest, ANewerSolveReplacesAPendingOne) {
-  PolicyDelay d(3);
+// A latency longer than the MPC period: every solve is released at its own step, in order
+// (the loop used to postpone the pending policy at each new solve and never released any).
+TEST(PolicyDelayTest, SolvesInFlightAreReleasedInOrderWhenTheLatencyExceedsThePeriod) {
+  const long period = 10, delay = 25;
+  PolicyDelay d(3, PolicyDelay::slotsFor(delay, period));
   d.submit(stamped(0.0), 0, 0);
-  d.submit(stamped(0.01), 10, 15);
-  d.submit(stamped(0.02), 20, 15);
-  EXPECT_FALSE(d.advance(25));  // the first one would have been released here
-  EXPECT_TRUE(d.advance(35));
+  std::vector<double> activated;
+  for (long step = 1; step <= 100; ++step) {
+    if (d.advance(step)) activated.push_back(d.active().startTime());
+    if (step % period == 0) d.submit(stamped(0.001 * static_cast<double>(step)), step, delay);
+    EXPECT_LE(d.numPending(), 3);
+  }
+  // Solved at 10, 20, ..., 70: released at 35, 45, ..., 95.
+  const std::vector<double> expected = {0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.07};
+  ASSERT_EQ(activated.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_DOUBLE_EQ(activated[i], expected[i]);
+  EXPECT_EQ(d.releaseStep(), 105);
+}
+
+TEST(PolicyDelayTest, TheNewestDueSolveWinsAndReleasesNeverOvertake) {
+  PolicyDelay d(3, 4);
+  d.submit(stamped(0.0), 0, 0);
+  d.submit(stamped(0.01), 10, 15);  // due at 25
+  d.submit(stamped(0.02), 20, 2);   // due at 22, but not before the older one: 25
+  EXPECT_FALSE(d.advance(24));
+  EXPECT_TRUE(d.advance(25));  // both are due: the newest becomes active
   EXPECT_DOUBLE_EQ(d.active().startTime(), 0.02);
+  EXPECT_FALSE(d.hasPending());
+  d.submit(stamped(0.03), 30, 5);
+  d.submit(stamped(0.04), 31, 0);  // no delay: active at once, the older one in flight dropped
+  EXPECT_DOUBLE_EQ(d.active().startTime(), 0.04);
+  EXPECT_FALSE(d.advance(40));
+  EXPECT_DOUBLE_EQ(d.active().startTime(), 0.04);
+}
+
+TEST(PolicyDelayTest, AFullQueueReplacesItsNewestPendingSolve) {
+  PolicyDelay d(3, 2);
+  d.submit(stamped(0.0), 0, 0);
+  d.submit(stamped(0.01), 10, 30);  // due at 40
+  d.submit(stamped(0.02), 20, 30);  // due at 50
+  d.submit(stamped(0.03), 30, 30);  // full: replaces the 0.02 one, due at 60
+  EXPECT_EQ(d.numPending(), 2);
+  EXPECT_TRUE(d.advance(40));
+  EXPECT_DOUBLE_EQ(d.active().startTime(), 0.01);
+  EXPECT_FALSE(d.advance(50));
+  EXPECT_TRUE(d.advance(60));
+  EXPECT_DOUBLE_EQ(d.active().startTime(), 0.03);
+  EXPECT_THROW(PolicyDelay(3, 0), std::invalid_argument);
+}
+
+TEST(PolicyDelayTest, SlotsCoverTheSolvesInFlight) {
+  EXPECT_EQ(PolicyDelay::slotsFor(10, 10), 2);
+  EXPECT_EQ(PolicyDelay::slotsFor(9, 10), 1);
+  EXPECT_EQ(PolicyDelay::slotsFor(0, 10), 1);
+  EXPECT_EQ(PolicyDelay::slotsFor(25, 10), 3);
+  EXPECT_EQ(PolicyDelay::slotsFor(25, 0), 26);
 }
 
 TEST(PolicyDelayTest, StepsRoundToTheNearestOrUp) {

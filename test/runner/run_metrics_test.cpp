@@ -100,6 +100,7 @@ TEST(RunMetricsTest, HeightAttitudeSolveTimesFrictionAndSaturation) {
     }
     log[i].friction_margin = i == 700 ? 0.1 : 0.9;
     log[i].saturated_joints = i < 100 ? 12 : 0;
+    log[i].wbc_safe_mode = i >= 200 && i < 203;
   }
   log[3].friction_margin = std::nan("");  // no foot in contact: ignored
   log[50].friction_margin = 0.0;          // inside the start-up time: ignored
@@ -116,12 +117,13 @@ TEST(RunMetricsTest, HeightAttitudeSolveTimesFrictionAndSaturation) {
   EXPECT_DOUBLE_EQ(m.solve_max, 101.0);
   EXPECT_DOUBLE_EQ(m.min_friction_margin, 0.1);
   EXPECT_NEAR(m.torque_saturation_fraction, 100.0 / 1001.0, 1e-12);
+  EXPECT_NEAR(m.wbc_safe_mode_fraction, 3.0 / 1001.0, 1e-12);
   const std::string json = metricsToJson(m);
   for (const char* key : {"fell", "fall_time", "sim_time", "wall_time", "real_time_factor",
                           "mean_velocity", "velocity_tracking_rmse", "base_height",
                           "max_abs_roll", "max_abs_pitch", "distance_travelled",
                           "mpc_solve_ms", "sqp_failures", "min_friction_margin",
-                          "torque_saturation_fraction"}) {
+                          "torque_saturation_fraction", "wbc_safe_mode_fraction"}) {
     EXPECT_NE(json.find(std::string("\"") + key + "\""), std::string::npos) << key;
   }
 }

@@ -122,7 +122,7 @@ class ClosedLoop {
         mpc_(model_, config.legs, config.task, config.gaits, config.mpc),
         wbc_(model_, config.legs, config.wbc),
         sim_(config.sim),
-        delay_(mpc_.problem().horizon()) {
+        delay_(mpc_.problem().horizon(), delaySlots(config_, sim_.timestep())) {
     q_ = Eigen::VectorXd::Zero(model_.nq());
     v_ = Eigen::VectorXd::Zero(model_.nv());
   }
@@ -227,6 +227,7 @@ class ClosedLoop {
       sample.friction_margin = frictionMargin(sim_.contacts(), mu);
       sample.saturated_joints = sim_.saturatedJoints();
       sample.mpc_updated = updated;
+      sample.wbc_safe_mode = isSafeMode(wbc_status);
       if (updated) {
         sample.solve_ms = mpc_.info().solve_ms;
         sample.sqp_failed = mpc_.info().status != MpcStatus::kOk;
@@ -358,6 +359,16 @@ class ClosedLoop {
     const MpcUpdateInfo& mpc = mpc_.info();
     std::fprintf(f, ",%.3f,%s,%s,%s\n", mpc.solve_ms, to_string(mpc.sqp_status).c_str(),
                  to_string(mpc.status), to_string(wbc_status));
+  }
+
+  // Policies the latency model may hold in flight: all solves within a fixed latency; with the
+  // measured solve time, up to 4 MPC periods of it.
+  static int delaySlots(const ClosedLoopConfig& config, double dt) {
+    const long period = std::max<long>(1, std::lround(1.0 / (config.mpc.rate_hz * dt)));
+    const long delay = config.mpc.latency_mode == LatencyMode::kMeasured
+                           ? 4 * period
+                           : PolicyDelay::steps(config.mpc.latency_ms * 1e-3, dt);
+    return PolicyDelay::slotsFor(delay, period);
   }
 
   ClosedLoopConfig config_;

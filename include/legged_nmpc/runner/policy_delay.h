@@ -2,53 +2,87 @@
 /// @file policy_delay.h
 /// The latency model of the lockstep closed loop: a policy computed from the state at step k
 /// reaches the controller at step k + d (d = the fixed latency, or the measured solve time, in
-/// control steps). Until then the controller keeps the policy it had. A newer solve replaces a
-/// pending one that has not been released yet (the controller only ever sees the newest).
+/// control steps). Until then the controller keeps the policy it had.
+///
+/// Policies in flight form a FIFO: with a latency longer than the MPC period, several solves
+/// are on their way at once (as with a pipelined MPC), and each is released at its own step, in
+/// the order they were solved; releases never overtake each other (a release step is at least
+/// the previous one). If more than max_pending are in flight, the newest pending one is replaced
+/// by the newer solve (it would have been superseded by it right after its release anyway).
 ///
 /// Copies go into preallocated Policy storage (same horizon), so nothing allocates per step.
 
+#include <algorithm>
 #include <cmath>
-
+#include <stdexcept>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "legged_nmpc/mpc/policy.h"
 
 namespace legged_nmpc {
 
-/// Holds the active and the pending policy (see the file comment).
+/// Holds the active policy and the ones in flight (see the file comment).
 class PolicyDelay {
  public:
-  /// Storage for policies of @p horizon intervals.
-  explicit PolicyDelay(int horizon) : active_(horizon), pending_(horizon) {}
+  /// Storage for policies of @p horizon intervals and up to @p max_pending (≥ 1) in flight.
+  explicit PolicyDelay(int horizon, int max_pending = 1) : active_(horizon) {
+    if (max_pending < 1) {
+      throw std::invalid_argument("PolicyDelay: max_pending must be >= 1, got " +
+                                  std::to_string(max_pending));
+    }
+    slots_.reserve(static_cast<std::size_t>(max_pending));
+    for (int i = 0; i < max_pending; ++i) slots_.emplace_back(horizon);
+    release_.assign(static_cast<std::size_t>(max_pending), 0);
+  }
+
+  /// Slots a loop needs so that no solve is dropped: one per MPC period that fits into the
+  /// latency, plus one.
+  static int slotsFor(long delay_steps, long period_steps) {
+    const long period = std::max<long>(1, period_steps);
+    return static_cast<int>(std::max<long>(0, delay_steps) / period + 1);
+  }
 
   /// A policy solved at control step @p step that becomes usable @p delay_steps (≥ 0) later;
-  /// with 0 it is active at once.
+  /// with 0 it is active at once (and everything still in flight is dropped: it is older).
   void submit(const Policy& policy, long step, long delay_steps) {
     if (delay_steps <= 0) {
       active_ = policy;
-      has_pending_ = false;
+      count_ = 0;
       return;
     }
-    pending_ = policy;
-    release_step_ = step + delay_steps;
-    has_pending_ = true;
+    long release = step + delay_steps;
+    if (count_ > 0) release = std::max(release, release_[slot(count_ - 1)]);
+    if (count_ == capacity()) --count_;  // full: the newest pending one is replaced
+    const std::size_t s = slot(count_);
+    slots_[s] = policy;
+    release_[s] = release;
+    ++count_;
   }
 
-  /// Activates the pending policy if its release step has come (call once per step, before
-  /// submit() of the same step). Returns true if the active policy changed.
+  /// Activates the newest pending policy whose release step has come and drops the older ones
+  /// (call once per step, before submit() of the same step). Returns true if the active policy
+  /// changed.
   bool advance(long step) {
-    if (!has_pending_ || step < release_step_) return false;
-    std::swap(active_, pending_);  // no copy of the N gains (24 x 24 each); pending_ is stale
-    has_pending_ = false;
-    return true;
+    bool changed = false;
+    while (count_ > 0 && release_[head_] <= step) {
+      std::swap(active_, slots_[head_]);  // no copy of the gains; the slot is free now
+      head_ = (head_ + 1) % slots_.size();
+      --count_;
+      changed = true;
+    }
+    return changed;
   }
 
   /// The policy the controller uses now (invalid until the first release).
   const Policy& active() const { return active_; }
-  /// True while a policy waits for its release.
-  bool hasPending() const { return has_pending_; }
-  /// Release step of the pending policy.
-  long releaseStep() const { return release_step_; }
+  /// True while a policy is in flight.
+  bool hasPending() const { return count_ > 0; }
+  /// Policies in flight.
+  int numPending() const { return count_; }
+  /// Release step of the next policy to be released (meaningful if hasPending()).
+  long releaseStep() const { return release_[head_]; }
 
   /// Control steps of a latency of @p latency_s seconds at timestep @p dt (rounded to the
   /// nearest step; a measured solve time is rounded UP, since the result is not there before).
@@ -58,10 +92,14 @@ class PolicyDelay {
   }
 
  private:
+  int capacity() const { return static_cast<int>(slots_.size()); }
+  std::size_t slot(int i) const { return (head_ + static_cast<std::size_t>(i)) % slots_.size(); }
+
   Policy active_;
-  Policy pending_;
-  long release_step_ = 0;
-  bool has_pending_ = false;
+  std::vector<Policy> slots_;  // ring buffer: count_ policies from head_
+  std::vector<long> release_;  // release step per slot
+  std::size_t head_ = 0;
+  int count_ = 0;
 };
 
 }  // namespace legged_nmpc

@@ -29,6 +29,7 @@ struct RunSample {
   bool mpc_updated = false;     ///< an MPC update ran at this step
   double solve_ms = 0.0;        ///< its SQP wall time (ms) if mpc_updated
   bool sqp_failed = false;      ///< its status was not usable (if mpc_updated)
+  bool wbc_safe_mode = false;   ///< the WBC was in its safe mode (no usable policy)
 };
 
 /// Fall criteria (issue 5): base height < 0.35 m, |roll| or |pitch| > 0.6 rad, or a body other
@@ -84,6 +85,9 @@ struct RunMetrics {
   /// foot was in contact).
   double min_friction_margin = std::numeric_limits<double>::quiet_NaN();
   double torque_saturation_fraction = 0.0;  ///< saturated joint samples / all joint samples
+  /// Steps in the WBC's safe mode / all steps: > 0 means the robot was not under MPC control
+  /// for a while (stale or invalid policy), whatever the other metrics say.
+  double wbc_safe_mode_fraction = 0.0;
 };
 
 /// Scores @p samples (in time order, at least one); @p wall_time in s.
