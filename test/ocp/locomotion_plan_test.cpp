@@ -204,11 +204,22 @@ TEST_P(LocomotionPlanTest, TrotPlanSwingForcesAreExactlyZero) {
 }
 
 // KNOWN FAILURE, kept at the issue's bar and not loosened: measured 5 iterations after a
-// one-node shift (srbd and full). The shifted guess is not the new optimum: the horizon end
-// moves into a new part of the trot, the reference is re-anchored at x_1, the segment after
-// the last switch is re-spaced, and the swings of the new problem land on the ground measured
-// at x_1 (0.2 mm off, 4e-3 m/s of swing residual with k_p = 20). The first step has RMS 0.37,
-// and Gauss-Newton then contracts ~3x per iteration (0.028, 0.0072, 0.0026, 0.0010).
+// one-node shift (srbd and full): first step RMS 0.38 (srbd) / 0.42 (full), then Gauss-Newton
+// contracts ~3x per iteration (0.030, 0.0086, 0.0032, 0.0013) until the cost test holds. The
+// shifted plan is far from the new optimum, and no guess built from the old plan can be much
+// closer: moving the horizon end one node further into the trot changes the optimum over the
+// last third of the horizon. Measured against the new problem solved tightly, with a patched
+// copy of the OCP:
+//  * with the reference kept at its old anchor, the old ground and lift-off heights and the
+//    last segment on the old node times: still 5 iterations (first step 0.32; the shifted plan
+//    is RMS-equivalent 0.02 off on nodes 0-21, 0.07 on 22-45, 0.31 on 46-67); with nodes
+//    46..67 of the guess replaced by the new optimum as well: 3;
+//  * re-solved over the OLD end time instead (N = 66 on the old nodes 1..67): 1 iteration with
+//    that reference, ground and lift-off heights, 3 with them re-measured at x_1. Re-anchoring
+//    costs iterations too, but the moving end alone costs more than the bar allows;
+//  * in the periodic trot (after 2 s of one-node shifts): 3-6 iterations, first step ~0.2, so
+//    the start-up transient is not the cause; neither the terminal cost (x0 .. x10) nor the
+//    exact friction-cone curvature changes it.
 // Disabled so that the suite that gates every landing stays meaningful; run it with
 // --gtest_also_run_disabled_tests. Tracked as open in issue 4.
 TEST_P(LocomotionPlanTest, DISABLED_TrotWarmStartTakesAtMostTwoIterations) {
