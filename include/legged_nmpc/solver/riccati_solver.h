@@ -81,9 +81,9 @@ class RiccatiSolver {
     ws_.L.setZero(nu_max + nx_max, std::max(nu_max, 1));
     ws_.ux.setZero(nu_max + nx_max);
     ws_.Pb.setZero(nx_max);
-    ws_.vec.setZero(nu_max + nx_max);
-    ws_.nu_p.setZero(std::max(nu_max, 1));
-    ws_.KK.setZero(nu_max, nx_max);
+    nx_max_ = nx_max;
+    nu_max_ = nu_max;
+    ws_.recovery = makeRecoveryScratch();
     for (int k = 0; k < dims.horizon(); ++k) {
       Gains g;
       g.KK.setZero(dims.nu[k], dims.nx[k]);
@@ -178,33 +178,64 @@ class RiccatiSolver {
   }
 
   /// Phase 3 (after riccatiRecursion): inputs, gains and feedforward in the original input
-  /// space, costates and equality multipliers.
+  /// space, costates and equality multipliers. Split for callers that recover in their own
+  /// parallel loop: recoverCostate(k) for every k = 0..N, then recoverStage(k, scratch) for
+  /// every stage (each phase concurrently over distinct k, one RecoveryScratch per thread from
+  /// makeRecoveryScratch()).
   QpStatus recoverSolution(const LqProblem& problem, LqSolution* solution) {
-    LqSolution& sol = *solution;
     const int n_stages = dims_.horizon();
-    for (int k = 0; k <= n_stages; ++k) {
-      sol.lambda[k] = sol.p[k];
-      sol.lambda[k].noalias() += sol.P[k] * sol.dx[k];
-    }
+    for (int k = 0; k <= n_stages; ++k) recoverCostate(k, solution);
     for (int k = 0; k < n_stages; ++k) {
-      const ProjectedStage& ps = projection_.projected(k);
-      const LqStage& stage = problem.stage(k);
-      Workspace& ws = ws_;
-      Gains& gk = gains_[static_cast<std::size_t>(k)];
-      const int nc = ps.nc, m = ps.m, nu = ps.nu;
-      sol.nc[k] = nc;
-      auto u_rot = ws.ux.head(nu);  // [v1; du~] in rotated coordinates
-      u_rot.tail(m) = gk.kk.tail(m);
-      u_rot.tail(m).noalias() += gk.KK.bottomRows(m) * sol.dx[k];
-      if (nc == 0) {
-        sol.du[k] = u_rot;
-        if (settings_.compute_feedback_gains) {
-          sol.K[k] = gk.KK;
-          sol.k_ff[k] = gk.kk;
-        }
-        sol.nu[k].setZero();
-        continue;
+      const QpStatus s = recoverStage(problem, k, solution, ws_.recovery);
+      if (s != QpStatus::kSuccess) return fail(s, k);
+    }
+    return QpStatus::kSuccess;
+  }
+
+  /// Scratch of recoverStage() (allocates).
+  struct RecoveryScratch {
+    Eigen::VectorXd ux;    // nu + nx
+    Eigen::VectorXd vec;   // nu + nx
+    Eigen::VectorXd nu_p;  // nu: equality multipliers in the projection's row order
+    Eigen::MatrixXd KK;    // nu x nx: gains in rotated coordinates, consumed by the rotation
+  };
+  RecoveryScratch makeRecoveryScratch() const {
+    RecoveryScratch r;
+    r.ux.setZero(nu_max_ + nx_max_);
+    r.vec.setZero(nu_max_ + nx_max_);
+    r.nu_p.setZero(std::max(nu_max_, 1));
+    r.KK.setZero(nu_max_, nx_max_);
+    return r;
+  }
+
+  /// Costate lambda_k = P_k dx_k + p_k (k = 0..N). Allocation-free.
+  void recoverCostate(int k, LqSolution* solution) const {
+    LqSolution& sol = *solution;
+    sol.lambda[k] = sol.p[k];
+    sol.lambda[k].noalias() += sol.P[k] * sol.dx[k];
+  }
+
+  /// Input, gains (if enabled) and equality multipliers of stage @p k (needs the costate of
+  /// k + 1); kNumericalFailure if any of them is not finite. Allocation-free.
+  QpStatus recoverStage(const LqProblem& problem, int k, LqSolution* solution,
+                        RecoveryScratch& ws) const {
+    LqSolution& sol = *solution;
+    const ProjectedStage& ps = projection_.projected(k);
+    const LqStage& stage = problem.stage(k);
+    const Gains& gk = gains_[static_cast<std::size_t>(k)];
+    const int nc = ps.nc, m = ps.m, nu = ps.nu;
+    sol.nc[k] = nc;
+    auto u_rot = ws.ux.head(nu);  // [v1; du~] in rotated coordinates
+    u_rot.tail(m) = gk.kk.tail(m);
+    u_rot.tail(m).noalias() += gk.KK.bottomRows(m) * sol.dx[k];
+    if (nc == 0) {
+      sol.du[k] = u_rot;
+      if (settings_.compute_feedback_gains) {
+        sol.K[k] = gk.KK;
+        sol.k_ff[k] = gk.kk;
       }
+      sol.nu[k].setZero();
+    } else {
       u_rot.head(nc) = ps.khat.head(nc);
       u_rot.head(nc).noalias() += ps.Khat.topRows(nc) * sol.dx[k];
       if (settings_.compute_feedback_gains) {
@@ -234,13 +265,13 @@ class RiccatiSolver {
       for (int i = 0; i < nc; ++i) sol.nu[k](ps.row_perm(i)) = -nu_p(i);
       sol.nu[k].tail(sol.nu[k].size() - nc).setZero();
     }
-    for (int k = 0; k < n_stages; ++k) {
-      if (!sol.du[k].allFinite() || !sol.nu[k].allFinite() || !sol.lambda[k].allFinite()) {
-        return fail(QpStatus::kNumericalFailure, k);
-      }
-    }
-    return QpStatus::kSuccess;
+    const bool finite = sol.du[k].allFinite() && sol.nu[k].allFinite() &&
+                        sol.lambda[k].allFinite();
+    return finite ? QpStatus::kSuccess : QpStatus::kNumericalFailure;
   }
+
+  /// Records a failed recoverStage() in info() and returns @p status.
+  QpStatus reportRecoveryFailure(QpStatus status, int k) { return fail(status, k); }
 
   /// Diagnostics of the last solve (or phase).
   const RiccatiInfo& info() const { return info_; }
@@ -265,9 +296,7 @@ class RiccatiSolver {
     Eigen::MatrixXd L;    // (m + nx) x m: copy of [W_uu; W_xu] for regularization retries
     Eigen::VectorXd ux;   // nu + nx
     Eigen::VectorXd Pb;   // nx_next
-    Eigen::VectorXd vec;  // nu + nx
-    Eigen::VectorXd nu_p; // nu: equality multipliers in the projection's row order
-    Eigen::MatrixXd KK;   // nu x nx: gains in rotated coordinates, consumed by the rotation
+    RecoveryScratch recovery;  // of the serial recoverSolution()
   };
   struct Gains {
     Eigen::MatrixXd KK;  // nu x nx: [Khat; K~] (rotated input coordinates)
@@ -395,6 +424,7 @@ class RiccatiSolver {
   LqDimensions dims_;
   RiccatiSettings settings_;
   ConstraintProjection projection_;
+  int nx_max_ = 1, nu_max_ = 0;
   Workspace ws_;
   std::vector<Gains> gains_;
   RiccatiInfo info_;

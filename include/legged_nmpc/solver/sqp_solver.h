@@ -80,6 +80,7 @@ class SqpSolver {
         pool_(settings.num_threads) {
     for (int t = 0; t < settings_.num_threads; ++t) {
       projection_scratch_.push_back(qp_.makeProjectionScratch());
+      recovery_scratch_.push_back(qp_.makeRecoveryScratch());
       workspaces_.push_back(problem_.makeWorkspace());
       if (workspaces_.back() == nullptr) {
         throw std::invalid_argument("SqpSolver: problem.makeWorkspace() returned null");
@@ -170,7 +171,7 @@ class SqpSolver {
       if (qp == QpStatus::kSuccess) {
         qp = qp_.riccatiRecursion(lq_, &solution_);
         if (hasSolution(qp)) {
-          const QpStatus recovered = qp_.recoverSolution(lq_, &solution_);
+          const QpStatus recovered = recover();
           if (recovered != QpStatus::kSuccess) qp = recovered;
         }
       }
@@ -313,6 +314,26 @@ class SqpSolver {
     return QpStatus::kSuccess;
   }
 
+  // Back-substitution (inputs, gains, multipliers), parallel over stages: the costates first,
+  // then every stage (it reads the costate of the next one).
+  QpStatus recover() {
+    pool_.parallelFor(n_ + 1, [this](int begin, int end, int /*thread*/) {
+      for (int k = begin; k < end; ++k) qp_.recoverCostate(k, &solution_);
+    });
+    pool_.parallelFor(n_, [this](int begin, int end, int thread) {
+      RiccatiSolver::RecoveryScratch& rs = recovery_scratch_[static_cast<std::size_t>(thread)];
+      for (int k = begin; k < end; ++k) {
+        projection_status_[static_cast<std::size_t>(k)] =
+            qp_.recoverStage(lq_, k, &solution_, rs);
+      }
+    });
+    for (int k = 0; k < n_; ++k) {
+      const QpStatus sk = projection_status_[static_cast<std::size_t>(k)];
+      if (sk != QpStatus::kSuccess) return qp_.reportRecoveryFailure(sk, k);
+    }
+    return QpStatus::kSuccess;
+  }
+
   // LQ approximation of all stages around (x_, u_) into lq_; merit of the iterate.
   bool approximate(Merit* merit_out) {
     pool_.parallelFor(n_ + 1, [this](int begin, int end, int thread) {
@@ -399,7 +420,7 @@ class SqpSolver {
     if (hasSolution(last_qp) && settings_.use_feedback_policy && !gains_computed_) {
       // Same LQ data and Riccati factors as that QP (the line search touches neither).
       qp_.setComputeFeedbackGains(true);
-      if (qp_.recoverSolution(lq_, &solution_) != QpStatus::kSuccess) {
+      if (recover() != QpStatus::kSuccess) {
         last_qp = QpStatus::kNumericalFailure;
       }
     }
@@ -459,7 +480,8 @@ class SqpSolver {
   LqSolution solution_;
   ThreadPool pool_;
   std::vector<ProjectionScratch> projection_scratch_;  // one per thread
-  std::vector<QpStatus> projection_status_;            // per stage, of the last project()
+  std::vector<RiccatiSolver::RecoveryScratch> recovery_scratch_;  // one per thread
+  std::vector<QpStatus> projection_status_;  // per stage, of the last project() / recover()
   std::vector<std::unique_ptr<ShootingWorkspace>> workspaces_;
 
   std::vector<Eigen::VectorXd> x_, u_;              // current iterate
