@@ -19,6 +19,7 @@
 /// (outer strides), which is what Eigen's MatrixXd and its blocks give (data(), outerStride()).
 /// Measured on the trot-shaped problem: the Riccati recursion went from 352 to ~250 us.
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -102,30 +103,12 @@ inline void tile8(int k, const double* x, int ldx, const double* y, int ldy, dou
   }
 }
 
-// C(i:i+4, j:j+NC) = C_in op X(i:i+4, :) Y(j:j+NC, :)^T.
+// C(i:i+4, j:j+NC) = C_in op X(i:i+4, :) Y(j:j+NC, :)^T for the rows first..3 of the tile
+// (first > 0: the tail of a matrix whose rows before were written by earlier tiles; they are
+// recomputed but not stored).
 template <int NC, Op kOp, Right kR>
-inline void tile4(int k, const double* x, int ldx, const double* y, int ldy, double* c,
-                  int ldc, const double* ci, int ldi) {
-  Vec4 acc[NC];
-  for (int q = 0; q < NC; ++q) acc[q] = Vec4{};
-  for (int p = 0; p < k; ++p) {
-    Vec4 a;
-    load4(a, x + p * ldx);
-    for (int q = 0; q < NC; ++q) {
-      const double yq = rightAt<kR>(y, ldy, q, p);
-      acc[q] += a * Vec4{yq, yq, yq, yq};
-    }
-  }
-  for (int q = 0; q < NC; ++q) {
-    update4<kOp>(c + q * ldc, ci + q * ldi, acc[q]);
-  }
-}
-
-// The last r = 4 - first rows of the 4-row tile at x, c (rows first..3 of it are new; the rows
-// before were written by earlier tiles and are recomputed but not stored).
-template <int NC, Op kOp, Right kR>
-inline void tile4Tail(int first, int k, const double* x, int ldx, const double* y, int ldy,
-                      double* c, int ldc, const double* ci, int ldi) {
+inline void tile4(int first, int k, const double* x, int ldx, const double* y, int ldy,
+                  double* c, int ldc, const double* ci, int ldi) {
   Vec4 acc[NC];
   for (int q = 0; q < NC; ++q) acc[q] = Vec4{};
   for (int p = 0; p < k; ++p) {
@@ -139,6 +122,10 @@ inline void tile4Tail(int first, int k, const double* x, int ldx, const double* 
   for (int q = 0; q < NC; ++q) {
     double* cq = c + q * ldc;
     const double* iq = ci + q * ldi;
+    if (first == 0) {
+      update4<kOp>(cq, iq, acc[q]);
+      continue;
+    }
     for (int r = first; r < 4; ++r) {
       cq[r] = kOp == Op::kAssign ? acc[q][r] : kOp == Op::kAdd ? iq[r] + acc[q][r]
                                                                : iq[r] - acc[q][r];
@@ -173,23 +160,16 @@ inline void columnBlock(int i0, int m, int nc, int k, const double* x, int ldx, 
       default: tile8<1, kOp, kR>(k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi); break;
     }
   }
-  for (; i + 4 <= m; i += 4) {
+  // 4-row tiles, then 1..3 rows left as the tail of the 4-row tile ending at row m.
+  while (i < m && m >= 4) {
+    const int s = std::min(i, m - 4), first = i - s;
     switch (nc) {
-      case 4: tile4<4, kOp, kR>(k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi); break;
-      case 3: tile4<3, kOp, kR>(k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi); break;
-      case 2: tile4<2, kOp, kR>(k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi); break;
-      default: tile4<1, kOp, kR>(k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi); break;
+      case 4: tile4<4, kOp, kR>(first, k, x + s, ldx, y, ldy, c + s, ldc, ci + s, ldi); break;
+      case 3: tile4<3, kOp, kR>(first, k, x + s, ldx, y, ldy, c + s, ldc, ci + s, ldi); break;
+      case 2: tile4<2, kOp, kR>(first, k, x + s, ldx, y, ldy, c + s, ldc, ci + s, ldi); break;
+      default: tile4<1, kOp, kR>(first, k, x + s, ldx, y, ldy, c + s, ldc, ci + s, ldi); break;
     }
-  }
-  if (i < m && m >= 4) {  // 1..3 rows left: the 4-row tile ending at row m, partly stored
-    const int s = m - 4;
-    switch (nc) {
-      case 4: tile4Tail<4, kOp, kR>(i - s, k, x + s, ldx, y, ldy, c + s, ldc, ci + s, ldi); break;
-      case 3: tile4Tail<3, kOp, kR>(i - s, k, x + s, ldx, y, ldy, c + s, ldc, ci + s, ldi); break;
-      case 2: tile4Tail<2, kOp, kR>(i - s, k, x + s, ldx, y, ldy, c + s, ldc, ci + s, ldi); break;
-      default: tile4Tail<1, kOp, kR>(i - s, k, x + s, ldx, y, ldy, c + s, ldc, ci + s, ldi); break;
-    }
-    return;
+    i = s + 4;
   }
 #endif
   for (; i < m; ++i) tile1<kOp, kR>(nc, k, x + i, ldx, y, ldy, c + i, ldc, ci + i, ldi);
