@@ -128,9 +128,10 @@ Scenario parseScenario(const ConfigNode& root, const std::vector<std::string>& k
     const ConfigNode mpc = root.child("mpc");
     if (!mpc.isMap()) {
       throw ConfigError(mpc.where() + ": expected a map {rate_hz, sqp_iterations, latency_ms, "
-                        "dynamics}");
+                        "dynamics, friction_coefficient}");
     }
-    mpc.expectKeys({"rate_hz", "sqp_iterations", "latency_ms", "dynamics"});
+    mpc.expectKeys(
+        {"rate_hz", "sqp_iterations", "latency_ms", "dynamics", "friction_coefficient"});
     if (mpc.has("rate_hz")) {
       const double rate = mpc.get<double>("rate_hz");
       if (!(rate > 0.0 && rate <= 1000.0)) {
@@ -155,6 +156,10 @@ Scenario parseScenario(const ConfigNode& root, const std::vector<std::string>& k
         throw ConfigError(mpc.where("dynamics") + ": expected 'srbd' or 'full', got '" + d + "'");
       }
       s.mpc.dynamics = d;
+    }
+    if (mpc.has("friction_coefficient")) {
+      s.mpc.friction_coefficient = mpc.get<double>("friction_coefficient");
+      requirePositive(mpc, "friction_coefficient", *s.mpc.friction_coefficient);
     }
   }
   return s;

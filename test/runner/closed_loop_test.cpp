@@ -128,6 +128,17 @@ TEST(ClosedLoopTest, TrotForwardWithALatencyLongerThanTheMpcPeriod) {
   EXPECT_LT(std::abs(m.mean_velocity.y()), 0.1);
 }
 
+// A floor with friction 0.25 and a step to 1.0 m/s, the MPC's friction cone told the floor's
+// friction (scenario key mpc.friction_coefficient).
+TEST(ClosedLoopTest, TrotSlipperyWithTheFloorFrictionKnown) {
+  const ClosedLoopConfig config = configOf("trot_slippery");
+  EXPECT_EQ(config.task.friction_cone.friction_coefficient, 0.25);
+  const RunMetrics m = run("trot_slippery");
+  EXPECT_FALSE(m.fell) << m.fall_reason << " at " << m.fall_time;
+  EXPECT_NEAR(m.mean_velocity.x(), 1.0, 0.1);
+  EXPECT_LT(std::abs(m.mean_velocity.y()), 0.1);
+}
+
 TEST(ClosedLoopTest, FixedLatencyRunsAreBitIdentical) {
   ClosedLoopConfig config = configOf("trot_forward");
   config.scenario.duration = 2.5;

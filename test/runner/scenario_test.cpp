@@ -40,7 +40,7 @@ pushes:
 model_mismatch: {base_mass_add: 2.5}
 floor_friction: 0.6
 sensor_noise: true
-mpc: {rate_hz: 50, sqp_iterations: 2, latency_ms: 20, dynamics: full}
+mpc: {rate_hz: 50, sqp_iterations: 2, latency_ms: 20, dynamics: full, friction_coefficient: 0.4}
 )");
   EXPECT_EQ(s.duration, 20.0);
   EXPECT_EQ(s.seed, 3);
@@ -59,6 +59,7 @@ mpc: {rate_hz: 50, sqp_iterations: 2, latency_ms: 20, dynamics: full}
   EXPECT_EQ(*s.mpc.sqp_iterations, 2);
   EXPECT_EQ(*s.mpc.latency_ms, 20.0);
   EXPECT_EQ(*s.mpc.dynamics, "full");
+  EXPECT_EQ(*s.mpc.friction_coefficient, 0.4);
   EXPECT_EQ(s.commandAt(1.0), &s.commands[0]);
   EXPECT_EQ(s.commandAt(7.0), &s.commands[2]);
 }
@@ -101,6 +102,7 @@ TEST(ScenarioTest, EveryErrorNamesTheKey) {
       {"duration: 5\nmpc: {sqp_iterations: 0}\n", "mpc.sqp_iterations"},
       {"duration: 5\nmpc: {latency_ms: -5}\n", "mpc.latency_ms"},
       {"duration: 5\nmpc: {dynamics: rigid}\n", "mpc.dynamics"},
+      {"duration: 5\nmpc: {friction_coefficient: -0.3}\n", "mpc.friction_coefficient"},
       {"duration: 5\nmpc: {threads: 2}\n", "threads"},
   };
   for (const Case& c : cases) {
@@ -123,7 +125,8 @@ TEST(ScenarioTest, MissingFileIsNamed) {
 TEST(ScenarioTest, EveryShippedScenarioParses) {
   const std::string dir = std::string(LEGGED_NMPC_SOURCE_DIR) + "/config/scenarios/";
   for (const char* name : {"stand", "trot_in_place", "trot_forward", "trot_fast", "trot_lateral",
-                           "trot_turn", "gait_tour", "push_lateral", "trot_forward_noisy"}) {
+                           "trot_turn", "gait_tour", "push_lateral", "trot_forward_noisy",
+                           "trot_reverse_turn", "trot_reverse_all"}) {
     const Scenario s = loadScenario(dir + name + ".yaml", {});
     EXPECT_EQ(s.name, name);
     EXPECT_GT(s.duration, 0.0);

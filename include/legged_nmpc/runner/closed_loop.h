@@ -96,6 +96,9 @@ inline ClosedLoopConfig loadClosedLoopConfig(const ClosedLoopFiles& files,
     c.mpc.latency_mode = LatencyMode::kFixed;
   }
   if (s.mpc.dynamics) c.mpc.dynamics = parseCentroidalModelKind(*s.mpc.dynamics);
+  if (s.mpc.friction_coefficient) {
+    c.task.friction_cone.friction_coefficient = *s.mpc.friction_coefficient;
+  }
   c.mpc.validate();
   c.sim.scene_path = files.scene_xml;
   if (s.floor_friction) c.sim.floor_friction = *s.floor_friction;

@@ -14,11 +14,15 @@
 /// model_mismatch: {base_mass_add: 0.0}       # kg added in the simulator only
 /// floor_friction: 0.8
 /// sensor_noise: false
-/// mpc: {rate_hz: 100, sqp_iterations: 1, latency_ms: 10, dynamics: srbd}
+/// mpc: {rate_hz: 100, sqp_iterations: 1, latency_ms: 10, dynamics: srbd,
+///       friction_coefficient: 0.5}
 /// ```
 /// A command entry without `gait` keeps the gait requested before; velocities are in the
 /// heading frame (forward, lateral, yaw rate). Absent optional keys keep the defaults of the
-/// settings files (mpc.yaml, the simulator's SimSettings).
+/// settings files (mpc.yaml, task.yaml, the simulator's SimSettings). `floor_friction` is the
+/// simulated floor; `mpc.friction_coefficient` is the μ_c the MPC's friction cone assumes
+/// (task.yaml's friction_cone.friction_coefficient): on a floor more slippery than μ_c the plan
+/// asks for forces the floor cannot give, so tell the MPC, as one would on a real robot.
 
 #include <Eigen/Core>
 #include <optional>
@@ -53,6 +57,7 @@ struct ScenarioMpcOverrides {
   std::optional<int> sqp_iterations;
   std::optional<double> latency_ms;
   std::optional<std::string> dynamics;  ///< "srbd" | "full"
+  std::optional<double> friction_coefficient;  ///< μ_c of the MPC's friction cone (> 0)
 };
 
 /// A parsed, validated scenario.
@@ -75,7 +80,8 @@ struct Scenario {
 /// Parses @p root strictly: unknown keys, wrong types, bad sizes, non-finite or out-of-range
 /// values (duration ≤ 0, decreasing or out-of-range command times, a gait not in
 /// @p known_gaits, push duration ≤ 0, friction ≤ 0, rate_hz outside (0, 1000], iterations < 1,
-/// latency < 0, dynamics other than srbd/full) throw ConfigError naming the file and the key.
+/// latency < 0, dynamics other than srbd/full, friction_coefficient ≤ 0) throw ConfigError
+/// naming the file and the key.
 /// @p known_gaits empty = gait names are not checked.
 Scenario parseScenario(const ConfigNode& root, const std::vector<std::string>& known_gaits);
 /// parseScenario(ConfigNode::loadFile(path), known_gaits).
