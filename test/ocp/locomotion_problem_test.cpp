@@ -272,6 +272,32 @@ TEST_P(LocomotionProblemTest, HotCallsDoNotAllocate) {
   EXPECT_TRUE(ok);
 }
 
+// A setup with a command ramp (the MPC's acceleration-limited command, here a full reversal of
+// v_x and ω_z, both ramps running over the whole horizon) allocates nothing either, and the
+// node references follow the ramp.
+TEST_P(LocomotionProblemTest, ARampedSetupDoesNotAllocateAndItsReferencesFollowTheRamp) {
+  const AnymalSetup& a = AnymalSetup::get();
+  LocomotionProblem problem(a.model, a.legs, task());
+  const ModeSchedule modes = trotSchedule(0.3, 1.0);
+  const CommandRamp ramp{{1.0, 0.0, 1.0}, {-1.0, 0.0, -1.0}, {1.5, 1.5}};
+  problem.setup(0.3, problem.standingState(), modes, ramp);
+  {
+    testing::AllocationCounter counter;
+    problem.setup(0.31, problem.standingState(), modes, ramp);
+    EXPECT_EQ(counter.count(), 0) << "setup with a command ramp allocated";
+  }
+  for (int k = 0; k <= problem.horizon(); ++k) {
+    const StateVector& s = problem.stateReference(k);
+    const VelocityCommand v = ramp.at(problem.nodeTime(k) - 0.31);
+    const double yaw = s(state_index::kBaseOrientation);
+    EXPECT_NEAR(s(state_index::kComVelocity), std::cos(yaw) * v.forward, 1e-12) << k;
+    EXPECT_NEAR(s(state_index::kComVelocity + 1), std::sin(yaw) * v.forward, 1e-12) << k;
+  }
+  EXPECT_THROW(problem.setup(0.32, problem.standingState(), modes,
+                             CommandRamp{{}, {1.0, 0.0, 0.0}, {0.0, 1.0}}),
+               std::invalid_argument);
+}
+
 TEST_P(LocomotionProblemTest, IdealGuessIsStandingWithQuarterWeight) {
   const AnymalSetup& a = AnymalSetup::get();
   LocomotionProblem problem(a.model, a.legs, task());

@@ -139,11 +139,21 @@ class LocomotionProblem : public ShootingProblem {
   /// Allocation-free. Throws std::invalid_argument for a non-finite t0.
   void setup(double t0, const StateVector& x_now, const ModeSchedule& modes,
              const VelocityCommand& command) {
+    setup(t0, x_now, modes, CommandRamp::constant(command));
+  }
+  /// setup() with the command following @p command_ramp over the horizon (τ = 0 at t0;
+  /// reference_generator.h): the MPC's acceleration-limited command. Also throws
+  /// std::invalid_argument for a ramp acceleration that is not > 0.
+  void setup(double t0, const StateVector& x_now, const ModeSchedule& modes,
+             const CommandRamp& command_ramp) {
     if (!std::isfinite(t0)) throw std::invalid_argument("LocomotionProblem::setup: t0 not finite");
+    if (!(command_ramp.acceleration.linear > 0.0 && command_ramp.acceleration.yaw > 0.0)) {
+      throw std::invalid_argument("LocomotionProblem::setup: ramp accelerations must be > 0");
+    }
     const double t1 = t0 + settings_.horizon;
     modes.switchTimes(t0, t1, &switches_);
     grid_.build(t0, switches_);
-    references_.reset(t0, x_now, command, 0.0);
+    references_.reset(t0, x_now, command_ramp, 0.0);
     std::array<double, kNumLegs> liftoff{};
     std::array<double, kNumLegs> ground{};
     double z_ground = std::numeric_limits<double>::infinity();
@@ -367,7 +377,7 @@ class LocomotionProblem : public ShootingProblem {
   double intervalDuration(int k) const { return grid_.duration(k); }
   /// The state the current horizon was set up from.
   const StateVector& initialState() const { return x_now_; }
-  /// The reference generator (with the clamped command of the current horizon).
+  /// The reference generator (with the clamped command ramp of the current horizon).
   const ReferenceGenerator& referenceGenerator() const { return references_; }
   /// The tracking cost.
   const TrackingCost& trackingCost() const { return cost_; }

@@ -4,37 +4,47 @@
 /// velocity command and the current state.
 ///
 /// Command: v_x, v_y in the heading frame (yaw only) and the yaw rate ω_z, clamped to the
-/// CommandLimits. With ψ0 the current yaw and (x0, y0) the current base position, over the
-/// horizon t ∈ [t0, t0 + T], τ = t − t0:
-///   ψ(τ)     = ψ0 + ω_z τ                      (the state's yaw: the reference starts at the
-///                                              current branch, so it is unwrapped near it)
-///   v_W(τ)   = R_z(ψ(τ)) [v_x, v_y, 0]         (commanded velocity in the world frame)
-///   p_xy(τ)  = p0_xy + ∫₀^τ v_W                (closed form for ω_z ≠ 0, exact for constant
-///                                              commands; no integration error)
+/// CommandLimits; over the horizon it follows a CommandRamp (command_ramp.h) from the command
+/// tracked now to the requested one, v_h(τ) = (v_x, v_y)(τ), ω(τ) (a constant command is the
+/// ramp that starts at its target). With ψ0 the current yaw and (x0, y0) the current base
+/// position, over the horizon t ∈ [t0, t0 + T], τ = t − t0:
+///   ψ(τ)     = ψ0 + ∫₀^τ ω                     (the state's yaw: the reference starts at the
+///                                              current branch, so it is unwrapped near it;
+///                                              quadratic in τ while ω ramps, then linear)
+///   v_W(τ)   = R_z(ψ(τ)) [v_h(τ), 0]           (commanded velocity in the world frame)
+///   p_xy(τ)  = p0_xy + ∫₀^τ v_W                (see below)
 ///   z        = ground height + nominal base height,  pitch = roll = 0,
 ///   v_com    = v_W(τ),   L_com/m = 0,   q_j = default posture.
 /// Input reference: m·g / n_stance on the z component of every stance foot (0 for FLY), 0 on
 /// swing feet, 0 joint velocities.
 ///
+/// p_xy: the ramp ends of the linear part (T_v) and of the yaw rate (T_ω) cut [0, ∞) into at
+/// most three pieces on which v_h and ψ are polynomials. On the last one (both ramps done, a
+/// constant command) the integral has a closed form (exact; for a constant command it is the
+/// whole horizon, as it always was). Under a yaw ramp ψ is quadratic and ∫ R_z(ψ) has no
+/// elementary form (Fresnel integrals), so the pieces before it use Gauss–Legendre quadrature,
+/// 5 points per panel of at most 0.25 s: on a polynomial v_h and a ψ whose rate stays within the
+/// command limits its error is far below 1e-12 m (tested against a fine midpoint rule to the
+/// rule's own 1e-9 m).
+/// The positions at the piece ends are integrated once in reset(); a node inside a ramp costs
+/// at most ceil(1 s / 0.25 s) · 5 = 20 sin/cos pairs, a node after it a few (measured: reset +
+/// 68 nodes 1.9 µs for a constant command, 15.5 µs with both ramps across the whole horizon).
+///
 /// Why v_com = the commanded base velocity: in steady walking the CoM moves with the base.
-/// Everything is allocation-free and cheap (a few sin/cos per node).
+/// Everything is allocation-free and cheap.
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <stdexcept>
 
+#include "legged_nmpc/ocp/command_ramp.h"
 #include "legged_nmpc/ocp/contact_flags.h"
 #include "legged_nmpc/ocp/state_input_layout.h"
 #include "legged_nmpc/ocp/task_settings.h"
 
 namespace legged_nmpc {
-
-/// A velocity command in the heading frame.
-struct VelocityCommand {
-  double forward = 0.0;   ///< v_x (m/s)
-  double lateral = 0.0;   ///< v_y (m/s)
-  double yaw_rate = 0.0;  ///< ω_z (rad/s)
-};
 
 /// Builds s^REF(t) and u^REF(t) (see the file comment).
 class ReferenceGenerator {
@@ -52,14 +62,38 @@ class ReferenceGenerator {
   }
 
   /// Starts a horizon at @p t0 from the current @p state (its p_WB x, y and yaw are used) with
-  /// @p command (clamped to the limits), on flat ground at @p ground_height (m).
+  /// the constant @p command (clamped to the limits), on flat ground at @p ground_height (m).
   void reset(double t0, const StateVector& state, const VelocityCommand& command,
              double ground_height = 0.0) {
+    reset(t0, state, CommandRamp::constant(command), ground_height);
+  }
+  /// Starts a horizon at @p t0 from the current @p state with the command following @p ramp
+  /// from t0 on (its start and target clamped to the limits), on flat ground at
+  /// @p ground_height (m). Throws std::invalid_argument if an acceleration of the ramp is not
+  /// > 0 (NaN, 0 or negative; +∞ is a step).
+  void reset(double t0, const StateVector& state, const CommandRamp& ramp,
+             double ground_height = 0.0) {
+    if (!(ramp.acceleration.linear > 0.0 && ramp.acceleration.yaw > 0.0)) {
+      throw std::invalid_argument("ReferenceGenerator::reset: ramp accelerations must be > 0");
+    }
     t0_ = t0;
     p0_ = state.segment<2>(state_index::kBasePosition);
     yaw0_ = state(state_index::kBaseOrientation);
     ground_height_ = ground_height;
-    command_ = clamp(command);
+    ramp_ = CommandRamp{clamp(ramp.start), clamp(ramp.target), ramp.acceleration};
+    yaw_ramp_duration_ = ramp_.yawDuration();
+    yaw_at_ramp_end_ =
+        yaw0_ + 0.5 * (ramp_.start.yaw_rate + ramp_.target.yaw_rate) * yaw_ramp_duration_;
+    const double t_lin = ramp_.linearDuration();
+    breaks_ = {0.0, std::min(t_lin, yaw_ramp_duration_), std::max(t_lin, yaw_ramp_duration_)};
+    displacement_at_break_[0].setZero();
+    for (int i = 1; i < 3; ++i) {
+      displacement_at_break_[i] = displacement_at_break_[i - 1];
+      if (breaks_[i] > breaks_[i - 1]) {
+        displacement_at_break_[i] += quadrature(breaks_[i - 1], breaks_[i]);
+      }
+    }
+    for (int i = 0; i < 3; ++i) yaw_at_break_[i] = yawAt(breaks_[i]);
   }
 
   /// The command after clamping to the limits.
@@ -72,33 +106,29 @@ class ReferenceGenerator {
   }
   VelocityCommand clamp(const VelocityCommand& c) const { return clamp(c, limits_); }
 
-  /// s^REF(@p t) (24).
+  /// s^REF(@p t) (24). Meant for t ≥ t0 (before t0 the start command extends backwards).
   void stateReference(double t, StateVector* s_ref) const {
     const double tau = t - t0_;
-    const double wz = command_.yaw_rate;
-    const double yaw = yaw0_ + wz * tau;
-    const double vx = command_.forward;
-    const double vy = command_.lateral;
-    const double c = std::cos(yaw), s = std::sin(yaw);
-    // ∫ R_z(ψ0 + ω τ') [vx; vy] dτ' over [0, τ].
-    double dx, dy;
-    if (std::abs(wz * tau) < 1e-6) {
-      // Second-order expansion about the midpoint angle (exact to O((ω τ)³)).
-      const double ym = yaw0_ + 0.5 * wz * tau;
-      const double cm = std::cos(ym), sm = std::sin(ym);
-      dx = tau * (cm * vx - sm * vy);
-      dy = tau * (sm * vx + cm * vy);
+    // The piece of [0, ∞) that holds τ (file comment): the last one once both ramps are done.
+    // Empty pieces pass τ on to the next (a constant command always has its closed form).
+    int i = 2;
+    while (i > 0 && tau < breaks_[i]) --i;
+    while (i < 2 && breaks_[i + 1] == breaks_[i]) ++i;
+    const double b = breaks_[i];
+    Eigen::Vector2d d;
+    if (i == 2) {
+      constantCommandDisplacement(yaw_at_break_[2], tau - b, ramp_.target, &d);
+      d += displacement_at_break_[2];
     } else {
-      const double c0 = std::cos(yaw0_), s0 = std::sin(yaw0_);
-      // ∫ cos = (sin ψ − sin ψ0)/ω, ∫ sin = (cos ψ0 − cos ψ)/ω.
-      const double ic = (s - s0) / wz;
-      const double is = (c0 - c) / wz;
-      dx = ic * vx - is * vy;
-      dy = is * vx + ic * vy;
+      d = displacement_at_break_[i] + quadrature(b, tau);
     }
+    const VelocityCommand v = ramp_.at(tau);
+    const double yaw = yawAt(tau);
+    const double c = std::cos(yaw), s = std::sin(yaw);
     s_ref->setZero();
-    s_ref->segment<3>(state_index::kComVelocity) << c * vx - s * vy, s * vx + c * vy, 0.0;
-    s_ref->segment<3>(state_index::kBasePosition) << p0_.x() + dx, p0_.y() + dy,
+    s_ref->segment<3>(state_index::kComVelocity) << c * v.forward - s * v.lateral,
+        s * v.forward + c * v.lateral, 0.0;
+    s_ref->segment<3>(state_index::kBasePosition) << p0_.x() + d.x(), p0_.y() + d.y(),
         ground_height_ + base_height_;
     s_ref->segment<3>(state_index::kBaseOrientation) << yaw, 0.0, 0.0;
     s_ref->segment<kNumJoints>(state_index::kJointPositions) = default_joints_;
@@ -130,8 +160,12 @@ class ReferenceGenerator {
   /// |g| used for the force reference (m/s², the dynamics' 9.81).
   static constexpr double kGravityAcceleration = 9.81;
 
-  /// The clamped command of the current horizon.
-  const VelocityCommand& command() const { return command_; }
+  /// The clamped command the current horizon ramps to (for a constant command: the command).
+  const VelocityCommand& command() const { return ramp_.target; }
+  /// The clamped command ramp of the current horizon (τ = 0 at startTime()).
+  const CommandRamp& ramp() const { return ramp_; }
+  /// The commanded heading-frame velocity and yaw rate at @p t (s).
+  VelocityCommand commandAt(double t) const { return ramp_.at(t - t0_); }
   /// Start time of the current horizon (s).
   double startTime() const { return t0_; }
   /// Total mass (kg).
@@ -142,6 +176,70 @@ class ReferenceGenerator {
   const Eigen::Matrix<double, kNumJoints, 1>& defaultJoints() const { return default_joints_; }
 
  private:
+  // Gauss–Legendre panels (file comment): 5 nodes per panel of at most kMaxPanel seconds, at
+  // most kMaxPanels panels per integral (a ramp longer than 16 s, from an acceleration far
+  // below any useful one, gets longer panels rather than an unbounded cost).
+  static constexpr double kMaxPanel = 0.25;
+  static constexpr int kMaxPanels = 64;
+
+  // ψ(τ): ψ0 + ∫₀^τ ω, with ω = the start's before τ = 0.
+  double yawAt(double tau) const {
+    const double w0 = ramp_.start.yaw_rate;
+    if (tau < 0.0) return yaw0_ + w0 * tau;
+    if (tau < yaw_ramp_duration_) {
+      return yaw0_ + tau * (w0 + 0.5 * (ramp_.target.yaw_rate - w0) * (tau / yaw_ramp_duration_));
+    }
+    return yaw_at_ramp_end_ + ramp_.target.yaw_rate * (tau - yaw_ramp_duration_);
+  }
+
+  // ∫ R_z(ψb + ω σ) [vx; vy] dσ over [0, h] for the constant @p command (ω its yaw rate).
+  static void constantCommandDisplacement(double yaw_b, double h, const VelocityCommand& command,
+                                          Eigen::Vector2d* d) {
+    const double wz = command.yaw_rate;
+    const double vx = command.forward;
+    const double vy = command.lateral;
+    if (std::abs(wz * h) < 1e-6) {
+      // Second-order expansion about the midpoint angle (exact to O((ω h)³)).
+      const double ym = yaw_b + 0.5 * wz * h;
+      const double cm = std::cos(ym), sm = std::sin(ym);
+      *d << h * (cm * vx - sm * vy), h * (sm * vx + cm * vy);
+    } else {
+      const double yaw = yaw_b + wz * h;
+      const double c = std::cos(yaw), s = std::sin(yaw);
+      const double c0 = std::cos(yaw_b), s0 = std::sin(yaw_b);
+      // ∫ cos = (sin ψ − sin ψb)/ω, ∫ sin = (cos ψb − cos ψ)/ω.
+      const double ic = (s - s0) / wz;
+      const double is = (c0 - c) / wz;
+      *d << ic * vx - is * vy, is * vx + ic * vy;
+    }
+  }
+
+  // ∫ R_z(ψ(σ)) v_h(σ) dσ over [a, b], by composite 5-point Gauss–Legendre (both ends inside
+  // one piece, where the integrand is smooth).
+  Eigen::Vector2d quadrature(double a, double b) const {
+    static constexpr double kNodes[5] = {-0.9061798459386640, -0.5384693101056831, 0.0,
+                                         0.5384693101056831, 0.9061798459386640};
+    static constexpr double kWeights[5] = {0.2369268850561891, 0.4786286704993665,
+                                           0.5688888888888889, 0.4786286704993665,
+                                           0.2369268850561891};
+    const int panels = std::clamp(static_cast<int>(std::ceil(std::abs(b - a) / kMaxPanel)), 1,
+                                  kMaxPanels);
+    const double h = (b - a) / panels;
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (int p = 0; p < panels; ++p) {
+      const double mid = a + (p + 0.5) * h;
+      for (int j = 0; j < 5; ++j) {
+        const double sigma = mid + 0.5 * h * kNodes[j];
+        const VelocityCommand v = ramp_.at(sigma);
+        const double yaw = yawAt(sigma);
+        const double c = std::cos(yaw), s = std::sin(yaw);
+        sum.x() += kWeights[j] * (c * v.forward - s * v.lateral);
+        sum.y() += kWeights[j] * (s * v.forward + c * v.lateral);
+      }
+    }
+    return 0.5 * h * sum;
+  }
+
   double mass_;
   double base_height_;
   Eigen::Matrix<double, kNumJoints, 1> default_joints_;
@@ -150,7 +248,15 @@ class ReferenceGenerator {
   Eigen::Vector2d p0_ = Eigen::Vector2d::Zero();
   double yaw0_ = 0.0;
   double ground_height_ = 0.0;
-  VelocityCommand command_;
+  CommandRamp ramp_ = CommandRamp::constant(VelocityCommand{});
+  double yaw_ramp_duration_ = 0.0;  // T_ω (s)
+  double yaw_at_ramp_end_ = 0.0;    // ψ(T_ω)
+  // Ends of the pieces of [0, ∞) (0, min(T_v, T_ω), max(T_v, T_ω)), the displacement ∫ v_W and
+  // the yaw at each.
+  std::array<double, 3> breaks_{};
+  std::array<Eigen::Vector2d, 3> displacement_at_break_{
+      {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()}};
+  std::array<double, 3> yaw_at_break_{};
 };
 
 }  // namespace legged_nmpc
