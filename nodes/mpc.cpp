@@ -17,7 +17,8 @@
 /// a NaN component is rejected with a warning and the previous command stays.
 ///
 /// Publishes: mpc_policy (legged_nmpc/MpcPolicy), /diagnostics (name "mpc": status, SQP status,
-/// iterations, theta, cost, solve ms with p50/p99 over the last 1000 updates, gait, command),
+/// iterations, theta, cost, solve ms with p50/p99 over the last 1000 updates, gait, command =
+/// the request, tracked_command = the acceleration-limited command the plan starts from),
 /// mpc_base_path (nav_msgs/Path) and mpc_markers (visualization_msgs/MarkerArray, see
 /// mpc_markers.h) every ~marker_period s of sim time.
 /// Parameters (private): pacing (realtime | lockstep), robot_yaml, task_yaml, gaits_yaml,
@@ -322,6 +323,10 @@ class MpcNode {
     st.values.push_back(keyValue("command", format("%.3f", c.forward) + " " +
                                                 format("%.3f", c.lateral) + " " +
                                                 format("%.3f", c.yaw_rate)));
+    const VelocityCommand& tc = mpc_->trackedCommand();
+    st.values.push_back(keyValue("tracked_command", format("%.3f", tc.forward) + " " +
+                                                        format("%.3f", tc.lateral) + " " +
+                                                        format("%.3f", tc.yaw_rate)));
     array.status.push_back(st);
     diag_pub_.publish(array);
   }

@@ -15,3 +15,10 @@ initial_gait: stance         # gait clock at start-up
 gait_switch_lead_time: 0.3   # s: a gait requested at t starts at the first cycle boundary of the
                              # running gait at or after t + 0.3 s, so the plan sees it coming
                              # (with 0 s notice dynamic_walk -> pace dipped the base 6 cm)
+command_acceleration:        # bounds on the change of the command the MPC tracks (> 0; 0 is an
+                             # error, not "off"): it moves toward the requested command by at most
+  linear: 2.0                # m/s^2 on (v_x, v_y) as a 2-vector, and
+  yaw: 2.0                   # rad/s^2 on w_z, times the time since the previous update. As steps,
+                             # full-speed reversals of v_x and w_z together fell; a sweep put the
+                             # fall edge at linear 5-6 m/s^2 (yaw barely mattered): 2 keeps the
+                             # base within 1 cm of nominal and reaches 1 m/s from rest in 0.5 s

@@ -46,12 +46,36 @@ void MpcSettings::validate() const {
                                 std::to_string(gait_switch_lead_time) +
                                 " must be finite and >= 0 (s)");
   }
+  if (!(command_acceleration.linear > 0.0)) {
+    throw std::invalid_argument("MpcSettings: command_acceleration.linear = " +
+                                std::to_string(command_acceleration.linear) +
+                                " must be > 0 (m/s^2)");
+  }
+  if (!(command_acceleration.yaw > 0.0)) {
+    throw std::invalid_argument("MpcSettings: command_acceleration.yaw = " +
+                                std::to_string(command_acceleration.yaw) +
+                                " must be > 0 (rad/s^2)");
+  }
 }
+
+namespace {
+
+// The finite number @p key of @p node, which must be > 0 (@p unit for the message).
+double positive(const ConfigNode& node, const std::string& key, const std::string& unit) {
+  const double value = node.get<double>(key);
+  if (!(value > 0.0)) {
+    throw ConfigError(node.where(key) + ": " + std::to_string(value) + " must be > 0 (" + unit +
+                      "; 0 does not switch the limit off, it would freeze the command)");
+  }
+  return value;
+}
+
+}  // namespace
 
 MpcSettings loadMpcSettings(const ConfigNode& node) {
   node.expectKeys({"rate_hz", "sqp_iterations", "initial_sqp_iterations", "num_threads",
                    "dynamics", "feedback_gains", "latency_mode", "latency_ms", "initial_gait",
-                   "gait_switch_lead_time"});
+                   "gait_switch_lead_time", "command_acceleration"});
   MpcSettings s;
   s.rate_hz = node.get<double>("rate_hz");
   s.sqp_iterations = node.get<int>("sqp_iterations");
@@ -61,6 +85,10 @@ MpcSettings loadMpcSettings(const ConfigNode& node) {
   s.latency_ms = node.get<double>("latency_ms");
   s.initial_gait = node.get<std::string>("initial_gait");
   s.gait_switch_lead_time = node.get<double>("gait_switch_lead_time");
+  const ConfigNode acceleration = node.child("command_acceleration");
+  acceleration.expectKeys({"linear", "yaw"});
+  s.command_acceleration.linear = positive(acceleration, "linear", "m/s^2");
+  s.command_acceleration.yaw = positive(acceleration, "yaw", "rad/s^2");
   try {
     s.dynamics = parseCentroidalModelKind(node.get<std::string>("dynamics"));
   } catch (const ConfigError&) {

@@ -20,6 +20,9 @@ latency_mode: fixed
 latency_ms: 10.0
 initial_gait: stance
 gait_switch_lead_time: 0.3
+command_acceleration:
+  linear: 2.5
+  yaw: 3.5
 )";
 
 std::string errorOf(const std::string& text) {
@@ -50,6 +53,10 @@ TEST(MpcSettingsTest, TheShippedFileLoadsWithTheDocumentedDefaults) {
   EXPECT_EQ(s.latency_ms, d.latency_ms);
   EXPECT_EQ(s.initial_gait, "stance");
   EXPECT_EQ(s.gait_switch_lead_time, d.gait_switch_lead_time);
+  EXPECT_EQ(s.command_acceleration.linear, d.command_acceleration.linear);
+  EXPECT_EQ(s.command_acceleration.yaw, d.command_acceleration.yaw);
+  EXPECT_EQ(d.command_acceleration.linear, kDefaultLinearCommandAcceleration);
+  EXPECT_EQ(d.command_acceleration.yaw, kDefaultYawCommandAcceleration);
   // The shipped WBC does not apply gains (wbc.yaml), so the shipped MPC does not compute them;
   // the library default (MpcSettings{}) keeps them on.
   EXPECT_FALSE(s.feedback_gains);
@@ -66,6 +73,47 @@ TEST(MpcSettingsTest, ParsesEveryKey) {
   const MpcSettings l = loadMpcSettings(ConfigNode::loadString(
       replaced("gait_switch_lead_time", "gait_switch_lead_time: 0.45"), "mpc.yaml"));
   EXPECT_EQ(l.gait_switch_lead_time, 0.45);
+  const MpcSettings a = loadMpcSettings(ConfigNode::loadString(kValid, "mpc.yaml"));
+  EXPECT_EQ(a.command_acceleration.linear, 2.5);
+  EXPECT_EQ(a.command_acceleration.yaw, 3.5);
+}
+
+// command_acceleration: both keys required, finite numbers > 0 (0 is not "off"); every error
+// names the file and the key.
+TEST(MpcSettingsTest, CommandAccelerationErrorsNameTheFileAndTheKey) {
+  const auto expectError = [](const std::string& text, const std::string& key) {
+    const std::string e = errorOf(text);
+    EXPECT_NE(e.find("mpc.yaml"), std::string::npos) << e;
+    EXPECT_NE(e.find(key), std::string::npos) << e;
+  };
+  const auto withLinear = [](const std::string& line) { return replaced("  linear", line); };
+  const auto withYaw = [](const std::string& line) { return replaced("  yaw", line); };
+  expectError(withLinear("  linear: 0"), "'command_acceleration.linear'");
+  expectError(withLinear("  linear: -1.0"), "'command_acceleration.linear'");
+  expectError(withLinear("  linear: .nan"), "'command_acceleration.linear'");
+  expectError(withLinear("  linear: .inf"), "'command_acceleration.linear'");
+  expectError(withLinear("  linear: fast"), "'command_acceleration.linear'");
+  expectError(withLinear(""), "'command_acceleration.linear'");  // missing
+  expectError(withYaw("  yaw: 0.0"), "'command_acceleration.yaw'");
+  expectError(withYaw("  yaw: -2"), "'command_acceleration.yaw'");
+  expectError(withYaw(""), "'command_acceleration.yaw'");
+  expectError(std::string(kValid) + "  angular: 1.0\n", "angular");  // unknown key
+  // The whole map missing, or not a map.
+  std::string text = kValid;
+  text.erase(text.find("command_acceleration:"));
+  expectError(text, "command_acceleration");
+  expectError(text + "command_acceleration: 2.0\n", "command_acceleration");
+  // validate() (programmatic settings) names the field too; +inf is a step and valid there.
+  MpcSettings s;
+  s.command_acceleration.yaw = 0.0;
+  try {
+    s.validate();
+    ADD_FAILURE() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("command_acceleration.yaw"), std::string::npos);
+  }
+  s.command_acceleration = CommandAcceleration{};  // +inf, +inf
+  EXPECT_NO_THROW(s.validate());
 }
 
 TEST(MpcSettingsTest, EveryErrorNamesTheFileAndTheKey) {

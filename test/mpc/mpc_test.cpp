@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -173,6 +174,137 @@ TEST(MpcTest, NonFiniteStateKeepsThePreviousPolicy) {
   EXPECT_EQ(mpc->info().status, MpcStatus::kNonFiniteState);
   EXPECT_TRUE(mpc->policy().valid);
   EXPECT_EQ(mpc->policy().startTime(), t0);
+}
+
+// The tracked command (what the reference starts from) moves toward the requested one by
+// exactly a·Δt per update, Δt the time since the previous update (also when Δt varies), and
+// lands exactly on it; command() stays the request.
+TEST(MpcTest, TheTrackedCommandMovesByTheAccelerationLimitTimesTheUpdateInterval) {
+  MpcSettings settings;
+  settings.command_acceleration = {2.0, 3.0};
+  auto mpc = makeMpc(settings);
+  const StateVector s = mpc->problem().standingState();
+  ASSERT_EQ(mpc->setCommand({0.6, 0.0, 0.0}), MpcStatus::kOk);
+  mpc->update(0.0, s);  // the first update: Δt = 0, the robot starts at rest
+  EXPECT_EQ(mpc->trackedCommand().forward, 0.0);
+  EXPECT_EQ(mpc->command().forward, 0.6);
+  double t = 0.0, previous = 0.0;
+  int k = 0;
+  for (const double dt : {0.01, 0.025, 0.005, 0.01, 0.02, 0.01, 0.04, 0.01, 0.2, 0.01}) {
+    t += dt;
+    mpc->update(t, s);
+    ASSERT_EQ(mpc->info().status, MpcStatus::kOk) << k;
+    const double tracked = mpc->trackedCommand().forward;
+    EXPECT_NEAR(tracked - previous, std::min(2.0 * dt, 0.6 - previous), 1e-12) << k;
+    EXPECT_EQ(mpc->trackedCommand().lateral, 0.0);
+    EXPECT_EQ(mpc->trackedCommand().yaw_rate, 0.0);
+    EXPECT_EQ(mpc->command().forward, 0.6) << k;  // the request, unchanged
+    previous = tracked;
+    ++k;
+  }
+  // Reached exactly: 0.3 s of ramp, the long 0.2 s interval lands on it.
+  EXPECT_EQ(mpc->trackedCommand().forward, 0.6);
+  // A clock that goes back does not move it (Δt = 0).
+  mpc->setCommand({0.0, 0.0, 0.0});
+  mpc->update(t - 0.05, s);
+  EXPECT_EQ(mpc->trackedCommand().forward, 0.6);
+}
+
+// The linear velocity (as a 2-vector) and the yaw rate have their own limits: a combined
+// reversal moves (v_x, v_y) by a_lin·Δt along the line between the commands and ω_z by
+// a_yaw·Δt, each part reaching its target at its own time.
+TEST(MpcTest, LinearVelocityAndYawRateRampWithTheirOwnLimits) {
+  MpcSettings settings;
+  settings.command_acceleration = {2.0, 4.0};
+  auto mpc = makeMpc(settings);
+  const StateVector s = mpc->problem().standingState();
+  mpc->setCommand({0.4, 0.3, 0.8});
+  mpc->update(0.0, s);
+  for (int k = 1; k <= 30; ++k) mpc->update(0.01 * k, s);  // 0.3 s: both at the command
+  ASSERT_EQ(mpc->trackedCommand().forward, 0.4);
+  ASSERT_EQ(mpc->trackedCommand().yaw_rate, 0.8);
+  mpc->setCommand({-0.4, -0.3, -0.8});  // |Δv| = 1 → 0.5 s; |Δω| = 1.6 → 0.4 s
+  VelocityCommand previous = mpc->trackedCommand();
+  for (int k = 31; k <= 85; ++k) {
+    mpc->update(0.01 * k, s);
+    ASSERT_EQ(mpc->info().status, MpcStatus::kOk) << k;
+    const VelocityCommand& c = mpc->trackedCommand();
+    const double left_v = std::hypot(-0.4 - previous.forward, -0.3 - previous.lateral);
+    const double left_w = std::abs(-0.8 - previous.yaw_rate);
+    EXPECT_NEAR(std::hypot(c.forward - previous.forward, c.lateral - previous.lateral),
+                std::min(0.02, left_v), 1e-12) << k;
+    EXPECT_NEAR(std::abs(c.yaw_rate - previous.yaw_rate), std::min(0.04, left_w), 1e-12) << k;
+    EXPECT_NEAR(c.forward * 0.3 - c.lateral * 0.4, 0.0, 1e-15) << k;  // on the line
+    if (k == 70) {  // 0.4 s after the request: the yaw rate is there, the velocity is not
+      EXPECT_NEAR(c.yaw_rate, -0.8, 1e-12);
+      EXPECT_NEAR(c.forward, 0.4 - 0.8 * 0.8, 1e-12);
+    }
+    previous = c;
+  }
+  EXPECT_EQ(mpc->trackedCommand().forward, -0.4);
+  EXPECT_EQ(mpc->trackedCommand().lateral, -0.3);
+  EXPECT_EQ(mpc->trackedCommand().yaw_rate, -0.8);
+}
+
+// Clamping applies to the request; the tracked command ramps to the clamped value and never
+// beyond it.
+TEST(MpcTest, TheTrackedCommandRampsToTheClampedCommand) {
+  MpcSettings settings;
+  settings.command_acceleration = {5.0, 5.0};
+  auto mpc = makeMpc(settings);
+  const CommandLimits& limits = mpc->task().commands;
+  const StateVector s = mpc->problem().standingState();
+  EXPECT_EQ(mpc->setCommand({10.0, 0.0, -10.0}), MpcStatus::kCommandClamped);
+  EXPECT_EQ(mpc->command().forward, limits.max_forward_velocity);
+  mpc->update(0.0, s);
+  for (int k = 1; k <= 40; ++k) {
+    mpc->update(0.01 * k, s);
+    EXPECT_LE(mpc->trackedCommand().forward, limits.max_forward_velocity);
+    EXPECT_GE(mpc->trackedCommand().yaw_rate, -limits.max_yaw_rate);
+  }
+  EXPECT_EQ(mpc->trackedCommand().forward, limits.max_forward_velocity);
+  EXPECT_EQ(mpc->trackedCommand().yaw_rate, -limits.max_yaw_rate);
+  // A rejected (NaN) command changes neither.
+  EXPECT_EQ(mpc->setCommand({std::nan(""), 0.0, 0.0}), MpcStatus::kInvalidCommand);
+  mpc->update(0.41, s);
+  EXPECT_EQ(mpc->trackedCommand().forward, limits.max_forward_velocity);
+}
+
+// The OCP's reference continues the ramp over the horizon: its velocity at node k is the
+// tracked command ramped on by t_k − t (standing, yaw 0: v_com x = v_x).
+TEST(MpcTest, TheReferenceRampsOverTheHorizonFromTheTrackedCommand) {
+  MpcSettings settings;
+  settings.command_acceleration = {2.0, 3.0};
+  auto mpc = makeMpc(settings);
+  const StateVector s = mpc->problem().standingState();
+  mpc->setCommand({1.0, 0.0, 0.0});
+  mpc->update(0.0, s);
+  mpc->update(0.1, s);
+  const double tracked = mpc->trackedCommand().forward;
+  ASSERT_NEAR(tracked, 0.2, 1e-12);
+  const LocomotionProblem& p = mpc->problem();
+  for (int k = 0; k <= p.horizon(); ++k) {
+    const double tau = p.nodeTime(k) - 0.1;
+    EXPECT_NEAR(p.stateReference(k)(state_index::kComVelocity), std::min(0.2 + 2.0 * tau, 1.0),
+                1e-12) << k;
+  }
+}
+
+// +∞ acceleration is the step of before: a command is tracked in full from the next update.
+TEST(MpcTest, InfiniteCommandAccelerationIsAStep) {
+  MpcSettings settings;
+  settings.command_acceleration = CommandAcceleration{};
+  auto mpc = makeMpc(settings);
+  const StateVector s = mpc->problem().standingState();
+  mpc->setCommand({0.7, -0.2, 0.5});
+  mpc->update(0.0, s);
+  EXPECT_EQ(mpc->trackedCommand().forward, 0.7);
+  EXPECT_EQ(mpc->trackedCommand().lateral, -0.2);
+  EXPECT_EQ(mpc->trackedCommand().yaw_rate, 0.5);
+  EXPECT_EQ(mpc->problem().stateReference(0)(state_index::kComVelocity), 0.7);
+  MpcSettings bad;
+  bad.command_acceleration.linear = 0.0;
+  EXPECT_THROW(makeMpc(bad), std::invalid_argument);
 }
 
 }  // namespace

@@ -7,8 +7,11 @@
 ///   1. the mode schedule of [t, t + T] is cut from the gait clock (gait_schedule.h; a gait
 ///      requested at t_r switches at the first cycle boundary of the running gait at or after
 ///      t_r + settings.gait_switch_lead_time, so the plan sees every switch coming);
-///   2. the OCP is set up at t from ŝ and the command (time grid with a node on every switch,
-///      references, swing references; locomotion_problem.h);
+///   2. the tracked command moves toward the requested one by at most
+///      settings.command_acceleration · (t − t_previous update) (command_ramp.h; it starts at
+///      zero, the robot at rest), and the OCP is set up at t from ŝ and the ramp from the
+///      tracked to the requested command over the horizon (time grid with a node on every
+///      switch, references, swing references; locomotion_problem.h);
 ///   3. warm start: the previous policy shifted onto the new grid (warm_start.h); the first
 ///      update (no previous policy) starts from the standing guess with the input reference of
 ///      each interval's contacts and runs settings.initial_sqp_iterations iterations instead;
@@ -21,6 +24,7 @@
 /// ever was one; the WBC judges its age).
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -33,6 +37,7 @@
 #include "legged_nmpc/mpc/mpc_settings.h"
 #include "legged_nmpc/mpc/policy.h"
 #include "legged_nmpc/mpc/warm_start.h"
+#include "legged_nmpc/ocp/command_ramp.h"
 #include "legged_nmpc/ocp/gait.h"
 #include "legged_nmpc/ocp/gait_schedule.h"
 #include "legged_nmpc/ocp/locomotion_problem.h"
@@ -118,9 +123,10 @@ class Mpc {
   Mpc(const Mpc&) = delete;
   Mpc& operator=(const Mpc&) = delete;
 
-  /// Sets the velocity command (heading frame: forward, lateral, yaw rate) used from the next
-  /// update on, clamped to the task's command limits (kCommandClamped if it had to be). A
-  /// non-finite component → kInvalidCommand and the previous command stays.
+  /// Sets the requested velocity command (heading frame: forward, lateral, yaw rate), clamped
+  /// to the task's command limits (kCommandClamped if it had to be). From the next update on
+  /// the tracked command approaches it with settings().command_acceleration (trackedCommand()).
+  /// A non-finite component → kInvalidCommand and the previous command stays.
   MpcStatus setCommand(const VelocityCommand& command) {
     if (!std::isfinite(command.forward) || !std::isfinite(command.lateral) ||
         !std::isfinite(command.yaw_rate)) {
@@ -173,9 +179,15 @@ class Mpc {
       info_.update_ms = msSince(start);
       return policy_;
     }
+    // The time since the previous update (0 at the first; a clock that went back holds).
+    const double dt = has_update_time_ ? std::max(0.0, t - last_update_time_) : 0.0;
+    last_update_time_ = t;
+    has_update_time_ = true;
+    tracked_command_ = rampToward(tracked_command_, command_, settings_.command_acceleration, dt);
     try {
       gaits_.modeSchedule(t, t + task_.horizon, &modes_);
-      problem_->setup(t, s_measured, modes_, command_);
+      problem_->setup(t, s_measured, modes_,
+                      CommandRamp{tracked_command_, command_, settings_.command_acceleration});
       const int n = problem_->horizon();
       for (int k = 0; k <= n; ++k) times_[static_cast<std::size_t>(k)] = problem_->nodeTime(k);
       for (int k = 0; k < n; ++k) contacts_[static_cast<std::size_t>(k)] = problem_->contactFlags(k);
@@ -202,7 +214,8 @@ class Mpc {
         ++info_.failures;
       }
     } catch (const std::exception&) {
-      // Not expected (setup throws only for a non-finite t, checked above); never propagate.
+      // Not expected (setup throws only for a non-finite t and accelerations that are not
+      // > 0, both checked before); never propagate.
       info_.status = MpcStatus::kInternalError;
       ++info_.failures;
     }
@@ -214,8 +227,11 @@ class Mpc {
   const Policy& policy() const { return policy_; }
   /// Statistics of the last update().
   const MpcUpdateInfo& info() const { return info_; }
-  /// The command in use (after clamping).
+  /// The requested command (after clamping): the target of the tracked command.
   const VelocityCommand& command() const { return command_; }
+  /// The command the last update's reference started from: command() approached with
+  /// settings().command_acceleration (zero before the first update).
+  const VelocityCommand& trackedCommand() const { return tracked_command_; }
   /// Message of the last error status (unknown gait: lists the known gaits).
   const std::string& lastError() const { return last_error_; }
   /// The gait clock.
@@ -272,7 +288,10 @@ class Mpc {
   std::unique_ptr<SqpSolver> initial_solver_;  // settings.initial_sqp_iterations
   GaitSchedule gaits_;
   ModeSchedule modes_;
-  VelocityCommand command_;
+  VelocityCommand command_;          // requested, clamped
+  VelocityCommand tracked_command_;  // at the last update (command_ramp.h)
+  double last_update_time_ = 0.0;
+  bool has_update_time_ = false;
   Policy policy_;
   MpcUpdateInfo info_;
   std::vector<double> times_;

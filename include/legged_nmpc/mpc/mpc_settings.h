@@ -6,12 +6,15 @@
 ///
 /// What is NOT here, to keep one source per number: the OCP (horizon, weights, command limits:
 /// task.yaml, TaskSettings — the MPC clamps commands with TaskSettings::commands) and the SQP
-/// tolerances (SqpSettings defaults, paper Table 3 / ERRATA 9).
+/// tolerances (SqpSettings defaults, paper Table 3 / ERRATA 9). The command's acceleration
+/// limit is here and not in task.yaml because it shapes the command between updates (the loop
+/// steps its tracked command by the time since the previous update), not the OCP itself.
 
 #include <string>
 
 #include "legged_nmpc/common/config.h"
 #include "legged_nmpc/ocp/centroidal_dynamics.h"
+#include "legged_nmpc/ocp/command_ramp.h"
 
 namespace legged_nmpc {
 
@@ -25,6 +28,11 @@ enum class LatencyMode {
 const char* to_string(LatencyMode mode);
 /// "fixed" → kFixed, "measured" → kMeasured; throws std::invalid_argument otherwise.
 LatencyMode parseLatencyMode(const std::string& name);
+
+/// Default MpcSettings::command_acceleration.linear (m/s², = mpc.yaml).
+inline constexpr double kDefaultLinearCommandAcceleration = 2.0;
+/// Default MpcSettings::command_acceleration.yaw (rad/s², = mpc.yaml).
+inline constexpr double kDefaultYawCommandAcceleration = 2.0;
 
 /// MPC loop settings (see the file comment).
 struct MpcSettings {
@@ -63,15 +71,34 @@ struct MpcSettings {
   /// 0.3 s is twice the 0.15 s (15 updates at 100 Hz) from which the switch no longer shows,
   /// and delays a reaction by at most 0.3 s plus one cycle of the running gait.
   double gait_switch_lead_time = 0.3;
+  /// Acceleration limits of the command the MPC tracks (command_ramp.h): at every update the
+  /// tracked command moves toward the requested (clamped) one by at most linear · Δt on
+  /// (v_x, v_y) (as a 2-vector, m/s²) and yaw · Δt on ω_z (rad/s²), Δt the time since the
+  /// previous update, and the reference over the horizon continues that ramp. Both must be
+  /// > 0; +∞ (not expressible in mpc.yaml, whose numbers are finite) is the step of before.
+  /// Without the limit a full-speed reversal of v_x and ω_z together (1 m/s, 1 rad/s → −1, −1;
+  /// trot_reverse_turn.yaml) fell 0.56 s after the request, and of all three (with v_y 0.5 m/s,
+  /// trot_reverse_all.yaml) 0.59 s after. Sweep (linear × yaw ∈ {1, 2, 3, 4, 6, ∞}, and linear
+  /// 1.5, 5 at yaw 2): the linear limit decides; with linear ≤ 4 both reversals stayed up for
+  /// every yaw limit (and with 5 at yaw 2), with 6 at least one fell for every yaw limit; the
+  /// yaw limit only shaded the dip (higher helped the v_x reversal, hurt a v_y, ω_z reversal at
+  /// 1 m/s). linear = 2 is
+  /// 2.5–3x below the fall edge, dips the base at most 1 cm in both reversals (min 0.571 m,
+  /// nominal 0.581) and reaches 1 m/s from rest in 0.5 s, well within the 1.5 s settle time of
+  /// the acceptance scenarios (their mean velocities unchanged to 0.001 m/s); yaw = 2 reverses
+  /// a full yaw rate in the same 1 s (1 rad/s² cost 0.4 cm less dip for twice that time).
+  CommandAcceleration command_acceleration{kDefaultLinearCommandAcceleration,
+                                           kDefaultYawCommandAcceleration};
 
   /// Throws std::invalid_argument naming the first field out of range (rate_hz in (0, 1000],
   /// iterations and threads >= 1, latency_ms >= 0 and finite, initial_gait not empty,
-  /// gait_switch_lead_time >= 0 and finite).
+  /// gait_switch_lead_time >= 0 and finite, command_acceleration.linear and .yaw > 0).
   void validate() const;
 };
 
 /// Reads every MpcSettings field from the map @p node (keys = field names; dynamics "srbd" or
-/// "full", latency_mode "fixed" or "measured"). Missing, unknown or malformed keys throw
+/// "full", latency_mode "fixed" or "measured", command_acceleration a map {linear, yaw} of
+/// finite numbers > 0: 0 is an error, not "off"). Missing, unknown or malformed keys throw
 /// ConfigError naming the file and the key.
 MpcSettings loadMpcSettings(const ConfigNode& node);
 /// loadMpcSettings(ConfigNode::loadFile(path)).
