@@ -84,6 +84,21 @@ TEST(ClosedLoopTest, PushLateral) {
   EXPECT_NEAR(m.sim_time, 12.0, 1e-6);
 }
 
+// Full-speed reversals of several command components at once (a closed-loop sweep found them:
+// with the command as a step the trot fell 0.56 / 0.59 s after the reversal). The MPC tracks
+// the command with mpc.yaml's command_acceleration, and the robot stays up.
+TEST(ClosedLoopTest, TrotReverseTurn) {
+  const RunMetrics m = run("trot_reverse_turn");
+  EXPECT_FALSE(m.fell) << m.fall_reason << " at " << m.fall_time;
+  EXPECT_NEAR(m.sim_time, 12.0, 1e-6);
+}
+
+TEST(ClosedLoopTest, TrotReverseAll) {
+  const RunMetrics m = run("trot_reverse_all");
+  EXPECT_FALSE(m.fell) << m.fall_reason << " at " << m.fall_time;
+  EXPECT_NEAR(m.sim_time, 12.0, 1e-6);
+}
+
 // trot_forward with the simulator's seeded sensor noise (noisy encoders and IMU reach the MPC
 // and the WBC): the same bars as trot_forward.
 TEST(ClosedLoopTest, TrotForwardWithSensorNoise) {
