@@ -95,6 +95,7 @@ void runSqpIteration(benchmark::State& state, CentroidalModelKind kind) {
   state.counters["lq_ms"] = it.lq_approximation_ms;
   state.counters["proj_ms"] = it.projection_ms;
   state.counters["riccati_ms"] = it.riccati_ms;
+  state.counters["backward_ms"] = it.backward_ms;
   state.counters["ls_ms"] = it.line_search_ms;
   state.counters["ls_trials"] = it.line_search_trials;
 }

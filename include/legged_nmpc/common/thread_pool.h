@@ -113,7 +113,7 @@ class ThreadPool {
     done_cv_.wait(lock, [this] { return remaining_.load(std::memory_order_acquire) == 0; });
   }
 
- private:
+  /// A spin-wait hint to the CPU (pause on x86, a yield elsewhere).
   static void pause() {
 #if defined(__x86_64__) || defined(__i386__)
     _mm_pause();
@@ -121,6 +121,8 @@ class ThreadPool {
     std::this_thread::yield();
 #endif
   }
+
+ private:
 
   // Polls @p done (with a pause between polls) for up to kSpinDuration; returns its last value.
   template <typename Done>

@@ -137,6 +137,19 @@ class RiccatiSolver {
   /// Phase 2 (after projectConstraints): backward and forward Riccati passes on the projected
   /// problem. Writes solution->P, p, value_constant and dx.
   QpStatus riccatiRecursion(const LqProblem& problem, LqSolution* solution) {
+    QpStatus s = beginBackwardPass(problem, solution);
+    for (int k = dims_.horizon() - 1; k >= 0 && s == QpStatus::kSuccess; --k) {
+      s = backwardStage(k, solution);
+    }
+    return s == QpStatus::kSuccess ? forwardPass(problem, solution) : s;
+  }
+
+  /// Phase 2 split for callers that interleave it with the projection (each backward stage
+  /// needs only its own projected stage): beginBackwardPass() (terminal cost), then
+  /// backwardStage(k) for k = N-1..0 in this order, each after projectStage(k) has finished (on
+  /// any thread, with a happens-before to this one), then forwardPass(). Stops at the first
+  /// status other than kSuccess (info() names the stage). Allocation-free.
+  QpStatus beginBackwardPass(const LqProblem& problem, LqSolution* solution) {
     if (solution == nullptr || solution->dimensions() != dims_) {
       return fail(QpStatus::kInvalidDimensions, -1);
     }
@@ -152,12 +165,18 @@ class RiccatiSolver {
     symmetrizeFromLower(sol.P[n_stages]);
     sol.p[n_stages] = terminal.q;
     sol.value_constant[n_stages] = 0.0;
-
-    for (int k = n_stages - 1; k >= 0; --k) {
-      const QpStatus s = backwardStep(k, sol);
-      if (s != QpStatus::kSuccess) return fail(s, k);
-    }
-
+    return QpStatus::kSuccess;
+  }
+  /// One backward step at stage @p k (see beginBackwardPass()).
+  QpStatus backwardStage(int k, LqSolution* solution) {
+    const QpStatus s = backwardStep(k, *solution);
+    return s == QpStatus::kSuccess ? s : fail(s, k);
+  }
+  /// The forward pass after the backward pass: writes solution->dx; kRegularized if any input
+  /// Hessian needed a shift.
+  QpStatus forwardPass(const LqProblem& problem, LqSolution* solution) {
+    LqSolution& sol = *solution;
+    const int n_stages = dims_.horizon();
     sol.dx[0] = problem.dx0();
     for (int k = 0; k < n_stages; ++k) {
       const ProjectedStage& ps = projection_.projected(k);

@@ -60,8 +60,11 @@ struct SqpIterationStats {
   FilterStepType step_type = FilterStepType::kNone;  ///< Branch of Algorithm 1 that accepted.
   QpStatus qp_status = QpStatus::kSuccess;           ///< Status of this iteration's QP.
   double lq_approximation_ms = 0.0;  ///< LQ approximation of all stages (parallel).
-  double projection_ms = 0.0;        ///< Equality projection (RiccatiSolver::projectConstraints).
-  double riccati_ms = 0.0;           ///< Riccati passes + back-substitution (gains, multipliers).
+  /// Equality projection and, pipelined with it, the Riccati backward pass (wall time; the
+  /// backward pass runs on the last thread as the stages are projected, see SqpSolver).
+  double projection_ms = 0.0;
+  double backward_ms = 0.0;  ///< Time of the backward steps inside projection_ms.
+  double riccati_ms = 0.0;   ///< Riccati forward pass + back-substitution (gains, multipliers).
   double line_search_ms = 0.0;       ///< All trial evaluations of the line search (parallel).
   double total_ms = 0.0;             ///< The whole iteration.
 };

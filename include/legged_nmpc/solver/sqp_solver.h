@@ -38,12 +38,14 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <memory>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -99,6 +101,7 @@ class SqpSolver {
     evaluation_trial_.resize(static_cast<std::size_t>(n_ + 1));
     ok_.assign(static_cast<std::size_t>(n_ + 1), 0);
     projection_status_.assign(static_cast<std::size_t>(n_), QpStatus::kSuccess);
+    ready_ = std::vector<std::atomic<int>>(static_cast<std::size_t>(n_));
     dt_.assign(static_cast<std::size_t>(n_), 0.0);
     result_.time.assign(static_cast<std::size_t>(n_ + 1), 0.0);
     result_.x = x_;
@@ -166,10 +169,10 @@ class SqpSolver {
       // computed in the last allowed iteration, or afterwards if the solve ends earlier.
       gains_computed_ = settings_.use_feedback_policy && iteration + 1 == settings_.max_iterations;
       qp_.setComputeFeedbackGains(gains_computed_);
-      QpStatus qp = project();
+      QpStatus qp = projectAndBackward(&stats.backward_ms);
       const auto t2 = Clock::now();
       if (qp == QpStatus::kSuccess) {
-        qp = qp_.riccatiRecursion(lq_, &solution_);
+        qp = qp_.forwardPass(lq_, &solution_);
         if (hasSolution(qp)) {
           const QpStatus recovered = recover();
           if (recovered != QpStatus::kSuccess) qp = recovered;
@@ -297,21 +300,77 @@ class SqpSolver {
     return ok;
   }
 
-  // Equality projection of every stage, parallel over stages (one scratch per thread).
-  QpStatus project() {
+  // Backward step time / projection time per stage on the trot problem (290 / 446 us), used to
+  // split the stages in projectAndBackward() (0.8, the ratio measured inside the SQP, was not
+  // faster: 1.29 vs 1.28 ms per SRBD iteration with 2 threads).
+  static constexpr double kBackwardToProjectionRatio = 0.65;
+
+  // Equality projection of every stage pipelined with the Riccati backward pass, which needs at
+  // stage k only projected stage k (and the value function of k + 1). The last of the T threads
+  // projects the upper stages [K, N) from the end and runs each backward step right after its
+  // projection (the stage's data still in its cache); the other threads project the lower stages
+  // [0, K) from K - 1 down (round robin), publishing each one in ready_, and the last thread
+  // continues the backward pass through them as they become ready. With the backward/projection
+  // time ratio r, both sides finish together for K = N (1 + r)(T - 1) / T. Which thread
+  // computes what does not change any result (per-stage work, fixed order of the recursion).
+  // Writes the time spent in backward steps to *backward_ms. Returns the first projection failure
+  // (in stage order), else the backward pass's status.
+  QpStatus projectAndBackward(double* backward_ms) {
+    *backward_ms = 0.0;
     QpStatus s = qp_.checkDimensions(lq_);
     if (s != QpStatus::kSuccess) return s;
-    pool_.parallelFor(n_, [this](int begin, int end, int thread) {
+    const int threads = pool_.numThreads();
+    const int lower = threads == 1 ? 0
+                                   : std::min(n_, static_cast<int>(std::lround(
+                                                      n_ * (1.0 + kBackwardToProjectionRatio) *
+                                                      (threads - 1) / threads)));
+    for (int k = 0; k < n_; ++k) ready_[static_cast<std::size_t>(k)].store(0);
+    QpStatus backward = QpStatus::kSuccess;
+    pool_.parallelFor(threads, [&](int /*begin*/, int /*end*/, int thread) {
       ProjectionScratch& scratch = projection_scratch_[static_cast<std::size_t>(thread)];
-      for (int k = begin; k < end; ++k) {
-        projection_status_[static_cast<std::size_t>(k)] = qp_.projectStage(lq_, k, scratch);
+      auto project = [&](int k) {
+        const QpStatus sk = qp_.projectStage(lq_, k, scratch);
+        projection_status_[static_cast<std::size_t>(k)] = sk;
+        return sk;
+      };
+      if (thread + 1 < threads) {  // a projecting thread: lower stages, from the top
+        for (int k = lower - 1 - thread; k >= 0; k -= threads - 1) {
+          project(k);
+          ready_[static_cast<std::size_t>(k)].store(1, std::memory_order_release);
+        }
+        return;
       }
+      double seconds = 0.0;
+      auto backwardStep = [&](int k) {
+        const auto t0 = Clock::now();
+        backward = qp_.backwardStage(k, &solution_);
+        seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+      };
+      backward = qp_.beginBackwardPass(lq_, &solution_);
+      for (int k = n_ - 1; k >= lower; --k) {
+        const bool projected = project(k) == QpStatus::kSuccess;
+        if (projected && backward == QpStatus::kSuccess) backwardStep(k);
+        if (!projected && backward == QpStatus::kSuccess) backward = QpStatus::kNumericalFailure;
+      }
+      for (int k = lower - 1; k >= 0 && backward == QpStatus::kSuccess; --k) {
+        const std::atomic<int>& flag = ready_[static_cast<std::size_t>(k)];
+        for (int spins = 0; flag.load(std::memory_order_acquire) == 0; ++spins) {
+          if (spins < 4096) {
+            ThreadPool::pause();
+          } else {
+            std::this_thread::yield();  // the projecting thread may have lost its core
+          }
+        }
+        if (projection_status_[static_cast<std::size_t>(k)] != QpStatus::kSuccess) break;
+        backwardStep(k);
+      }
+      *backward_ms = 1e3 * seconds;
     });
     for (int k = 0; k < n_; ++k) {
       const QpStatus sk = projection_status_[static_cast<std::size_t>(k)];
       if (sk != QpStatus::kSuccess) return qp_.reportProjectionFailure(sk, k);
     }
-    return QpStatus::kSuccess;
+    return backward;
   }
 
   // Back-substitution (inputs, gains, multipliers), parallel over stages: the costates first,
@@ -481,7 +540,8 @@ class SqpSolver {
   ThreadPool pool_;
   std::vector<ProjectionScratch> projection_scratch_;  // one per thread
   std::vector<RiccatiSolver::RecoveryScratch> recovery_scratch_;  // one per thread
-  std::vector<QpStatus> projection_status_;  // per stage, of the last project() / recover()
+  std::vector<QpStatus> projection_status_;  // per stage, of the last projection / recover()
+  std::vector<std::atomic<int>> ready_;      // per stage: projected (projectAndBackward)
   std::vector<std::unique_ptr<ShootingWorkspace>> workspaces_;
 
   std::vector<Eigen::VectorXd> x_, u_;              // current iterate
