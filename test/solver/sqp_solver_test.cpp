@@ -501,23 +501,41 @@ TEST(SqpSolverInputs, RejectedStepsAreALineSearchFailure) {
   EXPECT_GT(r.K[0].norm(), 0.0);
 }
 
+// Also with the projection pipelined over 2 and 3 threads (projectAndBackward), for a failing
+// stage the projecting threads handle (2) and one the backward thread projects itself (the last
+// stage with two rows).
 TEST(SqpSolverInputs, RankDeficientEqualitiesAreAQpFailure) {
-  LqProblem truth = makeTruth(11);
-  LqStage& s = truth.stage(2);  // 2 rows
-  ASSERT_EQ(s.numConstraints(), 2);
-  s.D().row(1) = 2.0 * s.D().row(0);
-  s.C().row(1) = 2.0 * s.C().row(0);
-  LinearProblem problem(truth, 0.05);
-  SqpSolver sqp(problem, quiet());
-  const Trajectory xg = randomTrajectory(kLqHorizon + 1, kLqNx, 5);
-  const Trajectory ug = randomTrajectory(kLqHorizon, kLqNu, 6);
-  const SqpResult& r = sqp.solve(Eigen::VectorXd::Ones(kLqNx), xg, ug);
-  EXPECT_EQ(r.status, SqpStatus::kQpFailed);
-  ASSERT_EQ(r.iterations, 1);
-  EXPECT_EQ(r.statistics[0].qp_status, QpStatus::kRankDeficientConstraints);
-  EXPECT_EQ(maxDifference(r.x, xg), 0.0);
-  EXPECT_TRUE(allFinite(r));
-  for (const auto& K : r.K) EXPECT_EQ(K.norm(), 0.0);
+  for (const bool late : {false, true}) {
+    for (int threads : {1, 2, 3}) {
+      LqProblem truth = makeTruth(11);
+      int stage = 2;
+      if (late) {
+        for (int k = truth.horizon() - 1; k > 2; --k) {
+          if (truth.stage(k).numConstraints() >= 2) {
+            stage = k;
+            break;
+          }
+        }
+        ASSERT_GT(stage, 2);
+      }
+      LqStage& s = truth.stage(stage);
+      ASSERT_GE(s.numConstraints(), 2);
+      s.D().row(1) = 2.0 * s.D().row(0);
+      s.C().row(1) = 2.0 * s.C().row(0);
+      LinearProblem problem(truth, 0.05);
+      SqpSolver sqp(problem, quiet(threads));
+      const Trajectory xg = randomTrajectory(kLqHorizon + 1, kLqNx, 5);
+      const Trajectory ug = randomTrajectory(kLqHorizon, kLqNu, 6);
+      const SqpResult& r = sqp.solve(Eigen::VectorXd::Ones(kLqNx), xg, ug);
+      SCOPED_TRACE("stage " + std::to_string(stage) + ", threads " + std::to_string(threads));
+      EXPECT_EQ(r.status, SqpStatus::kQpFailed);
+      ASSERT_EQ(r.iterations, 1);
+      EXPECT_EQ(r.statistics[0].qp_status, QpStatus::kRankDeficientConstraints);
+      EXPECT_EQ(maxDifference(r.x, xg), 0.0);
+      EXPECT_TRUE(allFinite(r));
+      for (const auto& K : r.K) EXPECT_EQ(K.norm(), 0.0);
+    }
+  }
 }
 
 TEST(SqpStatus, NamesForLogs) {
