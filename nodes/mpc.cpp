@@ -327,6 +327,10 @@ class MpcNode {
     st.values.push_back(keyValue("tracked_command", format("%.3f", tc.forward) + " " +
                                                         format("%.3f", tc.lateral) + " " +
                                                         format("%.3f", tc.yaw_rate)));
+    const Eigen::Vector3d& f_ext = mpc_->externalForce();
+    st.values.push_back(keyValue("external_force", format("%.1f", f_ext.x()) + " " +
+                                                       format("%.1f", f_ext.y()) + " " +
+                                                       format("%.1f", f_ext.z())));
     array.status.push_back(st);
     diag_pub_.publish(array);
   }

@@ -22,3 +22,9 @@ command_acceleration:        # bounds on the change of the command the MPC track
                              # full-speed reversals of v_x and w_z together fell; a sweep put the
                              # fall edge at linear 5-6 m/s^2 (yaw barely mattered): 2 keeps the
                              # base within 1 cm of nominal and reaches 1 m/s from rest in 0.5 s
+external_force_estimate:     # integral action on the CoM velocity: the force at the CoM that the
+                             # last plan did not explain (measured minus planned v_com, times
+  gain: 0.05                 # m / plan age) is taken in with this fraction per update (0 = off)
+  max_horizontal: 60.0       # N, bound on |f_x|, |f_y|
+  max_vertical: 250.0        # N, bound on |f_z|. With it a +15 / +20 kg payload stays up (fell
+                             # at 4.0 s without) and the trot tracks 0.503 m/s for 0.5 (was 0.479)

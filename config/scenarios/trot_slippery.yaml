@@ -1,7 +1,7 @@
 # Trot on a slippery floor (friction 0.25, wet tiles) with a step to 1.0 m/s, the MPC told the
-# floor's friction: its friction cone otherwise assumes task.yaml's 0.5 and plans forces the
-# floor cannot give (measured when this was written: with mpc.friction_coefficient left at 0.5
-# the same run falls at 4.55 s).
+# floor's friction (its friction cone otherwise assumes task.yaml's 0.5). Measured: before the
+# MPC's external-force estimate the same run fell at 4.55 s without mpc.friction_coefficient;
+# with the estimate it holds either way, and at friction 0.2 it falls either way.
 # Acceptance: no fall, mean vx within 10 % of 1.0 m/s.
 duration: 12.0
 seed: 1

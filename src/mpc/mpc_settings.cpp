@@ -56,6 +56,19 @@ void MpcSettings::validate() const {
                                 std::to_string(command_acceleration.yaw) +
                                 " must be > 0 (rad/s^2)");
   }
+  const ExternalForceEstimate& f = external_force_estimate;
+  if (!(f.gain >= 0.0 && f.gain <= 1.0)) {
+    throw std::invalid_argument("MpcSettings: external_force_estimate.gain = " +
+                                std::to_string(f.gain) + " must be in [0, 1]");
+  }
+  if (!(f.max_horizontal >= 0.0 && std::isfinite(f.max_horizontal))) {
+    throw std::invalid_argument("MpcSettings: external_force_estimate.max_horizontal = " +
+                                std::to_string(f.max_horizontal) + " must be >= 0 (N)");
+  }
+  if (!(f.max_vertical >= 0.0 && std::isfinite(f.max_vertical))) {
+    throw std::invalid_argument("MpcSettings: external_force_estimate.max_vertical = " +
+                                std::to_string(f.max_vertical) + " must be >= 0 (N)");
+  }
 }
 
 namespace {
@@ -75,7 +88,7 @@ double positive(const ConfigNode& node, const std::string& key, const std::strin
 MpcSettings loadMpcSettings(const ConfigNode& node) {
   node.expectKeys({"rate_hz", "sqp_iterations", "initial_sqp_iterations", "num_threads",
                    "dynamics", "feedback_gains", "latency_mode", "latency_ms", "initial_gait",
-                   "gait_switch_lead_time", "command_acceleration"});
+                   "gait_switch_lead_time", "command_acceleration", "external_force_estimate"});
   MpcSettings s;
   s.rate_hz = node.get<double>("rate_hz");
   s.sqp_iterations = node.get<int>("sqp_iterations");
@@ -89,6 +102,19 @@ MpcSettings loadMpcSettings(const ConfigNode& node) {
   acceleration.expectKeys({"linear", "yaw"});
   s.command_acceleration.linear = positive(acceleration, "linear", "m/s^2");
   s.command_acceleration.yaw = positive(acceleration, "yaw", "rad/s^2");
+  const ConfigNode estimate = node.child("external_force_estimate");
+  estimate.expectKeys({"gain", "max_horizontal", "max_vertical"});
+  const auto inRange = [&estimate](const std::string& key, double lo, double hi) {
+    const double value = estimate.get<double>(key);
+    if (!(value >= lo && value <= hi)) {
+      throw ConfigError(estimate.where(key) + ": " + std::to_string(value) + " must be in [" +
+                        std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    }
+    return value;
+  };
+  s.external_force_estimate.gain = inRange("gain", 0.0, 1.0);
+  s.external_force_estimate.max_horizontal = inRange("max_horizontal", 0.0, 1e4);
+  s.external_force_estimate.max_vertical = inRange("max_vertical", 0.0, 1e4);
   try {
     s.dynamics = parseCentroidalModelKind(node.get<std::string>("dynamics"));
   } catch (const ConfigError&) {

@@ -20,6 +20,10 @@ latency_mode: fixed
 latency_ms: 10.0
 initial_gait: stance
 gait_switch_lead_time: 0.3
+external_force_estimate:
+  gain: 0.1
+  max_horizontal: 40.0
+  max_vertical: 200.0
 command_acceleration:
   linear: 2.5
   yaw: 3.5
@@ -57,6 +61,9 @@ TEST(MpcSettingsTest, TheShippedFileLoadsWithTheDocumentedDefaults) {
   EXPECT_EQ(s.command_acceleration.yaw, d.command_acceleration.yaw);
   EXPECT_EQ(d.command_acceleration.linear, kDefaultLinearCommandAcceleration);
   EXPECT_EQ(d.command_acceleration.yaw, kDefaultYawCommandAcceleration);
+  EXPECT_EQ(s.external_force_estimate.gain, d.external_force_estimate.gain);
+  EXPECT_EQ(s.external_force_estimate.max_horizontal, d.external_force_estimate.max_horizontal);
+  EXPECT_EQ(s.external_force_estimate.max_vertical, d.external_force_estimate.max_vertical);
   // The shipped WBC does not apply gains (wbc.yaml), so the shipped MPC does not compute them;
   // the library default (MpcSettings{}) keeps them on.
   EXPECT_FALSE(s.feedback_gains);
@@ -114,6 +121,31 @@ TEST(MpcSettingsTest, CommandAccelerationErrorsNameTheFileAndTheKey) {
   }
   s.command_acceleration = CommandAcceleration{};  // +inf, +inf
   EXPECT_NO_THROW(s.validate());
+}
+
+TEST(MpcSettingsTest, ExternalForceEstimateIsReadAndCheckedPerKey) {
+  const MpcSettings s = loadMpcSettings(ConfigNode::loadString(kValid, "mpc.yaml"));
+  EXPECT_EQ(s.external_force_estimate.gain, 0.1);
+  EXPECT_EQ(s.external_force_estimate.max_horizontal, 40.0);
+  EXPECT_EQ(s.external_force_estimate.max_vertical, 200.0);
+  const auto expectError = [](const std::string& text, const std::string& key) {
+    const std::string e = errorOf(text);
+    EXPECT_NE(e.find("mpc.yaml"), std::string::npos) << e;
+    EXPECT_NE(e.find(key), std::string::npos) << e;
+  };
+  expectError(replaced("  gain", "  gain: 1.5"), "'external_force_estimate.gain'");
+  expectError(replaced("  gain", "  gain: -0.1"), "'external_force_estimate.gain'");
+  expectError(replaced("  gain", "  gain: .nan"), "'external_force_estimate.gain'");
+  expectError(replaced("  gain", ""), "'external_force_estimate.gain'");  // missing
+  expectError(replaced("  max_horizontal", "  max_horizontal: -1"),
+              "'external_force_estimate.max_horizontal'");
+  expectError(replaced("  max_vertical", "  max_vertical: .inf"),
+              "'external_force_estimate.max_vertical'");
+  MpcSettings p;
+  p.external_force_estimate.gain = 2.0;
+  EXPECT_THROW(p.validate(), std::invalid_argument);
+  p.external_force_estimate.gain = 0.0;  // off is valid
+  EXPECT_NO_THROW(p.validate());
 }
 
 TEST(MpcSettingsTest, EveryErrorNamesTheFileAndTheKey) {

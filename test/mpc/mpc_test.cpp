@@ -22,6 +22,44 @@ std::unique_ptr<Mpc> makeMpc(MpcSettings settings = {}) {
   return std::make_unique<Mpc>(a.model, a.legs, a.task, a.gaits, settings);
 }
 
+// The external-force estimate: a measured CoM velocity e away from the previous plan's after
+// the plan's age τ adds gain · m e / τ to the estimate (clamped per axis), and the OCP's
+// dynamics use it; gain 0 keeps it at zero.
+TEST(MpcTest, ExternalForceEstimateIntegratesTheUnexplainedCoMVelocity) {
+  MpcSettings settings;
+  settings.external_force_estimate = {0.5, 10.0, 250.0};
+  auto mpc = makeMpc(settings);
+  const StateVector s = mpc->problem().standingState();
+  mpc->update(0.0, s);
+  ASSERT_EQ(mpc->info().status, MpcStatus::kOk);
+  EXPECT_EQ(mpc->externalForce(), Eigen::Vector3d::Zero());  // no previous plan yet
+  PolicySample planned;
+  mpc->policy().evaluate(0.01, &planned);
+  StateVector measured = s;
+  const Eigen::Vector3d e(0.004, -0.001, -0.02);  // m/s, the robot sinks and drifts
+  measured.segment<3>(state_index::kComVelocity) =
+      planned.x.segment<3>(state_index::kComVelocity) + e;
+  mpc->update(0.01, measured);
+  ASSERT_EQ(mpc->info().status, MpcStatus::kOk);
+  const double m = mpc->problem().mass();
+  const Eigen::Vector3d f = mpc->externalForce();
+  EXPECT_NEAR(f.x(), 10.0, 1e-9);  // 0.5 m 0.004 / 0.01 ≈ 10.4 N: clamped at 10 N
+  EXPECT_NEAR(f.y(), 0.5 * m * -0.001 / 0.01, 1e-6);
+  EXPECT_NEAR(f.z(), 0.5 * m * -0.02 / 0.01, 1e-6);  // ≈ −52 N: the robot is heavier
+  EXPECT_EQ(mpc->problem().externalForce(), f);
+  // The stance feet of the new plan's first interval carry m g − f_z between them.
+  double fz_ref = 0.0;
+  const InputVector u_ref = mpc->problem().inputReference(0);
+  for (int leg = 0; leg < kNumLegs; ++leg) fz_ref += u_ref(input_index::contactForce(leg) + 2);
+  EXPECT_NEAR(fz_ref, m * ReferenceGenerator::kGravityAcceleration - f.z(), 1e-9);
+
+  settings.external_force_estimate.gain = 0.0;
+  auto off = makeMpc(settings);
+  off->update(0.0, s);
+  off->update(0.01, measured);
+  EXPECT_EQ(off->externalForce(), Eigen::Vector3d::Zero());
+}
+
 TEST(MpcTest, StandingUpdatesFollowingThePlanStayConverged) {
   auto mpc = makeMpc();
   StateVector s = mpc->problem().standingState();

@@ -164,6 +164,31 @@ TEST_P(CentroidalDynamicsKinds, InterleavedPointsGiveFreshResults) {
   }
 }
 
+// An external force at the CoM adds f_ext / m to the CoM acceleration and nothing else (no
+// torque, the same Jacobians); changing it invalidates the cached point.
+TEST_P(CentroidalDynamicsKinds, ExternalForceShiftsOnlyTheCoMAcceleration) {
+  const AnymalC& r = robot();
+  CentroidalDynamics dyn(r.model, r.legs, GetParam());
+  std::mt19937 rng(302);
+  const StateVector s = randomState(r.model, rng);
+  const InputVector u = randomInput(rng);
+  StateVector f0, f1;
+  StateMatrix A0, A1;
+  StateInputMatrix B0, B1;
+  dyn.linearize(s, u, f0, A0, B0);
+  const Eigen::Vector3d f_ext(3.0, -2.0, -150.0);
+  dyn.setExternalForce(f_ext);  // same (s, u): must not return the cached f
+  EXPECT_EQ(dyn.externalForce(), f_ext);
+  dyn.linearize(s, u, f1, A1, B1);
+  StateVector expected = f0;
+  expected.segment<3>(state_index::kComVelocity) += f_ext / dyn.mass();
+  EXPECT_LT((f1 - expected).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(A1, A0);
+  EXPECT_EQ(B1, B0);
+  dyn.setExternalForce(Eigen::Vector3d::Zero());
+  EXPECT_EQ(dyn.flowMap(s, u), f0);
+}
+
 INSTANTIATE_TEST_SUITE_P(BothKinds, CentroidalDynamicsKinds, ::testing::ValuesIn(kKinds),
                          [](const auto& info) { return std::string(to_string(info.param)); });
 

@@ -154,6 +154,21 @@ TEST(ClosedLoopTest, TrotSlipperyWithTheFloorFrictionKnown) {
   EXPECT_LT(std::abs(m.mean_velocity.y()), 0.1);
 }
 
+// 15 kg of payload the MPC does not know about: the external-force estimate carries it (the
+// run fell at 4.0 s without); with the estimate off the same run still falls, so the scenario
+// keeps testing the estimate.
+TEST(ClosedLoopTest, TrotPayloadCarriedByTheExternalForceEstimate) {
+  const ClosedLoopConfig config = configOf("trot_payload");
+  const RunMetrics m = run("trot_payload");
+  EXPECT_FALSE(m.fell) << m.fall_reason << " at " << m.fall_time;
+  EXPECT_NEAR(m.mean_velocity.x(), 0.5, 0.05);
+  EXPECT_GE(m.base_height.min, config.legs.nominal_base_height - 0.05);
+  ClosedLoopConfig off = config;
+  off.mpc.external_force_estimate.gain = 0.0;
+  ClosedLoop loop(off);
+  EXPECT_TRUE(loop.run().metrics.fell);
+}
+
 TEST(ClosedLoopTest, FixedLatencyRunsAreBitIdentical) {
   ClosedLoopConfig config = configOf("trot_forward");
   config.scenario.duration = 2.5;

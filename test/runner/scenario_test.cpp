@@ -126,7 +126,8 @@ TEST(ScenarioTest, EveryShippedScenarioParses) {
   const std::string dir = std::string(LEGGED_NMPC_SOURCE_DIR) + "/config/scenarios/";
   for (const char* name : {"stand", "trot_in_place", "trot_forward", "trot_fast", "trot_lateral",
                            "trot_turn", "gait_tour", "push_lateral", "trot_forward_noisy",
-                           "trot_reverse_turn", "trot_reverse_all"}) {
+                           "trot_reverse_turn", "trot_reverse_all", "trot_slippery",
+                           "trot_payload"}) {
     const Scenario s = loadScenario(dir + name + ".yaml", {});
     EXPECT_EQ(s.name, name);
     EXPECT_GT(s.duration, 0.0);

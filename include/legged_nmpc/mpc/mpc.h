@@ -7,6 +7,9 @@
 ///   1. the mode schedule of [t, t + T] is cut from the gait clock (gait_schedule.h; a gait
 ///      requested at t_r switches at the first cycle boundary of the running gait at or after
 ///      t_r + settings.gait_switch_lead_time, so the plan sees every switch coming);
+///   1b. the external force at the CoM is estimated from how far the measured CoM velocity is
+///      from the previous plan's (integral action; settings.external_force_estimate) and put
+///      into the OCP's dynamics and input reference;
 ///   2. the tracked command moves toward the requested one by at most
 ///      settings.command_acceleration · (t − t_previous update) (command_ramp.h; it starts at
 ///      zero, the robot at rest), and the OCP is set up at t from ŝ and the ramp from the
@@ -184,6 +187,7 @@ class Mpc {
     last_update_time_ = t;
     has_update_time_ = true;
     tracked_command_ = rampToward(tracked_command_, command_, settings_.command_acceleration, dt);
+    estimateExternalForce(t, s_measured);
     try {
       gaits_.modeSchedule(t, t + task_.horizon, &modes_);
       problem_->setup(t, s_measured, modes_,
@@ -227,6 +231,8 @@ class Mpc {
   const Policy& policy() const { return policy_; }
   /// Statistics of the last update().
   const MpcUpdateInfo& info() const { return info_; }
+  /// The external force the OCP's dynamics include (world, N; see estimateExternalForce).
+  const Eigen::Vector3d& externalForce() const { return external_force_; }
   /// The requested command (after clamping): the target of the tracked command.
   const VelocityCommand& command() const { return command_; }
   /// The command the last update's reference started from: command() approached with
@@ -248,6 +254,30 @@ class Mpc {
   void resetWarmStart() { policy_.valid = false; }
 
  private:
+  // The external force at the CoM that the contact forces do not explain (a payload, a model
+  // error, a steady push), as integral action on the CoM velocity: the previous plan predicted
+  // v_com(t); the measured one differs by e after the plan's age τ = t − t_plan, so the force
+  // the plan lacked is about m e / τ. The estimate adds settings.external_force_estimate.gain
+  // of it per update (the plans include the estimate, so this is a first-order filter toward
+  // the true force), clamped per axis; the OCP's dynamics and input reference use it.
+  void estimateExternalForce(double t, const StateVector& s_measured) {
+    const ExternalForceEstimate& est = settings_.external_force_estimate;
+    const double gain = est.gain, max_xy = est.max_horizontal, max_z = est.max_vertical;
+    if (gain > 0.0 && policy_.valid) {
+      const double age = t - policy_.startTime();
+      if (age > 1e-6 && t <= policy_.endTime()) {
+        policy_.evaluate(t, &sample_);
+        const Eigen::Vector3d e = s_measured.segment<3>(state_index::kComVelocity) -
+                                  sample_.x.segment<3>(state_index::kComVelocity);
+        external_force_ += gain * problem_->mass() / age * e;
+        external_force_.x() = std::clamp(external_force_.x(), -max_xy, max_xy);
+        external_force_.y() = std::clamp(external_force_.y(), -max_xy, max_xy);
+        external_force_.z() = std::clamp(external_force_.z(), -max_z, max_z);
+      }
+    }
+    problem_->setExternalForce(external_force_);
+  }
+
   static TaskSettings withDynamics(TaskSettings task, CentroidalModelKind kind) {
     task.centroidal_model = kind;
     return task;
@@ -288,11 +318,13 @@ class Mpc {
   std::unique_ptr<SqpSolver> initial_solver_;  // settings.initial_sqp_iterations
   GaitSchedule gaits_;
   ModeSchedule modes_;
+  Eigen::Vector3d external_force_ = Eigen::Vector3d::Zero();  // estimateExternalForce()
   VelocityCommand command_;          // requested, clamped
   VelocityCommand tracked_command_;  // at the last update (command_ramp.h)
   double last_update_time_ = 0.0;
   bool has_update_time_ = false;
   Policy policy_;
+  PolicySample sample_;  // scratch of estimateExternalForce()
   MpcUpdateInfo info_;
   std::vector<double> times_;
   std::vector<ContactFlags> contacts_;

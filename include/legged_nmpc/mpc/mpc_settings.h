@@ -34,6 +34,16 @@ inline constexpr double kDefaultLinearCommandAcceleration = 2.0;
 /// Default MpcSettings::command_acceleration.yaw (rad/s², = mpc.yaml).
 inline constexpr double kDefaultYawCommandAcceleration = 2.0;
 
+/// The MPC's estimate of an external force at the CoM (mpc.h, Mpc::externalForce()): integral
+/// action on the CoM velocity. Defaults = mpc.yaml.
+struct ExternalForceEstimate {
+  /// Fraction of the force the last plan did not explain that the estimate takes per update,
+  /// in [0, 1]; 0 switches the estimate off (the force stays 0).
+  double gain = 0.05;
+  double max_horizontal = 60.0;  ///< bound on |f_x| and |f_y| (N, ≥ 0)
+  double max_vertical = 250.0;   ///< bound on |f_z| (N, ≥ 0; ~half the robot's weight)
+};
+
 /// MPC loop settings (see the file comment).
 struct MpcSettings {
   /// Update rate of the MPC (Hz); the closed loop solves every round(1000 / rate_hz) ms.
@@ -89,10 +99,16 @@ struct MpcSettings {
   /// a full yaw rate in the same 1 s (1 rad/s² cost 0.4 cm less dip for twice that time).
   CommandAcceleration command_acceleration{kDefaultLinearCommandAcceleration,
                                            kDefaultYawCommandAcceleration};
+  /// The external-force estimate. gain 0.05 (τ ≈ 0.2 s at 100 Hz) was chosen from a sweep: it
+  /// keeps a +15 / +20 kg payload up (without it +15 kg fell at 4.0 s), takes the 3–6 %
+  /// steady-state velocity deficit away (trot_forward 0.479 → 0.503 m/s) and leaves every
+  /// acceptance scenario standing; 0.1 behaves the same.
+  ExternalForceEstimate external_force_estimate;
 
   /// Throws std::invalid_argument naming the first field out of range (rate_hz in (0, 1000],
   /// iterations and threads >= 1, latency_ms >= 0 and finite, initial_gait not empty,
-  /// gait_switch_lead_time >= 0 and finite, command_acceleration.linear and .yaw > 0).
+  /// gait_switch_lead_time >= 0 and finite, command_acceleration.linear and .yaw > 0,
+  /// external_force_estimate.gain in [0, 1] and its bounds >= 0 and finite).
   void validate() const;
 };
 

@@ -169,6 +169,16 @@ class CentroidalDynamics {
     reset();
   }
 
+  /// A constant external force on the robot at its CoM (world frame, N; zero by default):
+  /// ṡ_v = (Σ f_i + f_ext) / m + g. It models what the contact forces do not explain (a
+  /// payload, a steady push) and is estimated by the MPC (mpc.h). No torque about the CoM, and
+  /// no Jacobian changes (it is constant in s and u).
+  void setExternalForce(const Eigen::Vector3d& f_ext) {
+    if (f_ext != f_ext_) cached_level_ = kNone;  // the cached f is no longer valid
+    f_ext_ = f_ext;
+  }
+  const Eigen::Vector3d& externalForce() const { return f_ext_; }
+
   /// The model kind this instance evaluates.
   CentroidalModelKind kind() const { return kind_; }
   /// Total mass m (kg).
@@ -404,7 +414,7 @@ class CentroidalDynamics {
       torque_sum += d_W_[leg].cross(f_i);
     }
     force_sum_ = force_sum;
-    f_.segment<3>(state_index::kComVelocity) = force_sum / mass_ + gravity();
+    f_.segment<3>(state_index::kComVelocity) = (force_sum + f_ext_) / mass_ + gravity();
     f_.segment<3>(state_index::kAngularMomentum) = torque_sum / mass_;
     f_.segment<3>(state_index::kBasePosition) = v_WB_;
     f_.segment<3>(state_index::kBaseOrientation) = E_B_inv_ * omega_B_;
@@ -545,6 +555,7 @@ class CentroidalDynamics {
   CentroidalModelParameters params_;
   CentroidalModelKind kind_;
   double mass_ = 0.0;
+  Eigen::Vector3d f_ext_ = Eigen::Vector3d::Zero();  // setExternalForce()
   Eigen::Vector3d base_first_moment_;      // m_base c_base (base frame)
   Eigen::Matrix3d base_inertia_origin_;    // base body's rotational inertia about O
   Eigen::Vector3d com_nominal_B_;          // c⁰

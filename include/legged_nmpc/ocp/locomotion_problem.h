@@ -126,6 +126,15 @@ class LocomotionProblem : public ShootingProblem {
   }
 
   // ---------------------------------------------------------------- per MPC update
+  /// A constant external force at the CoM (world, N) in the dynamics of every stage and in the
+  /// input reference (the stance feet carry m g − f_ext between them), from the next setup()
+  /// on. Not thread-safe against concurrent stage evaluations (set it between solves).
+  void setExternalForce(const Eigen::Vector3d& f_ext) {
+    external_force_ = f_ext;
+    references_.setExternalForce(f_ext);
+  }
+  const Eigen::Vector3d& externalForce() const { return external_force_; }
+
   /// Prepares the horizon [t0, t0 + T]: the time grid (nodes on the switches of @p modes), the
   /// contact flags per interval, the state/input references for @p command from @p x_now and
   /// the swing references: lift-off from the current foot heights of stance feet; touchdown,
@@ -214,6 +223,7 @@ class LocomotionProblem : public ShootingProblem {
       return false;
     }
     auto& ws = static_cast<LocomotionWorkspace&>(workspace);
+    ws.dynamics.setExternalForce(external_force_);
     ws.s = x_k;
     ws.u = u_k;
     if (!ws.s.allFinite() || !ws.u.allFinite() || !x_next.allFinite()) return false;
@@ -262,6 +272,7 @@ class LocomotionProblem : public ShootingProblem {
       return false;
     }
     auto& ws = static_cast<LocomotionWorkspace&>(workspace);
+    ws.dynamics.setExternalForce(external_force_);
     ws.s = x_k;
     ws.u = u_k;
     ws.s_next = x_next;
@@ -412,6 +423,7 @@ class LocomotionProblem : public ShootingProblem {
   CentroidalModelParameters params_;
   CentroidalModelKind kind_;
   CentroidalDynamics setup_dynamics_;  // setup() only (not used by the concurrent calls)
+  Eigen::Vector3d external_force_ = Eigen::Vector3d::Zero();  // setExternalForce()
   TrackingCost cost_;
   SoftConstraints soft_;
   ReferenceGenerator references_;

@@ -140,16 +140,21 @@ class ReferenceGenerator {
     return s;
   }
 
-  /// u^REF for the contact flags @p contacts (24): m·g / n_stance on stance z, else 0.
+  /// u^REF for the contact flags @p contacts (24): (m·g e_z − f_ext) / n_stance on every stance
+  /// foot (m·g / n_stance on z without an external force), else 0.
   void inputReference(ContactFlags contacts, InputVector* u_ref) const {
     u_ref->setZero();
     const int n = contacts.numStance();
     if (n == 0) return;
-    const double fz = mass_ * kGravityAcceleration / n;
+    const Eigen::Vector3d f =
+        (Eigen::Vector3d(0.0, 0.0, mass_ * kGravityAcceleration) - external_force_) / n;
     for (int leg = 0; leg < kNumLegs; ++leg) {
-      if (contacts.inContact(leg)) (*u_ref)(input_index::contactForce(leg) + 2) = fz;
+      if (contacts.inContact(leg)) u_ref->segment<3>(input_index::contactForce(leg)) = f;
     }
   }
+
+  /// The external force (world, N) the stance feet do not have to carry (see inputReference).
+  void setExternalForce(const Eigen::Vector3d& f_ext) { external_force_ = f_ext; }
   /// u^REF, returned.
   InputVector inputReference(ContactFlags contacts) const {
     InputVector u;
@@ -241,6 +246,7 @@ class ReferenceGenerator {
   }
 
   double mass_;
+  Eigen::Vector3d external_force_ = Eigen::Vector3d::Zero();  // setExternalForce()
   double base_height_;
   Eigen::Matrix<double, kNumJoints, 1> default_joints_;
   CommandLimits limits_;
