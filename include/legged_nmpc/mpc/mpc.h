@@ -269,10 +269,9 @@ class Mpc {
         policy_.evaluate(t, &sample_);
         const Eigen::Vector3d e = s_measured.segment<3>(state_index::kComVelocity) -
                                   sample_.x.segment<3>(state_index::kComVelocity);
+        const Eigen::Vector3d bound(max_xy, max_xy, max_z);
         external_force_ += gain * problem_->mass() / age * e;
-        external_force_.x() = std::clamp(external_force_.x(), -max_xy, max_xy);
-        external_force_.y() = std::clamp(external_force_.y(), -max_xy, max_xy);
-        external_force_.z() = std::clamp(external_force_.z(), -max_z, max_z);
+        external_force_ = external_force_.cwiseMin(bound).cwiseMax(-bound);
       }
     }
     problem_->setExternalForce(external_force_);

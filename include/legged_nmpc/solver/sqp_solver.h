@@ -345,14 +345,17 @@ class SqpSolver {
         const auto t0 = Clock::now();
         backward = qp_.backwardStage(k, &solution_);
         seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+        return backward == QpStatus::kSuccess;
       };
+      // The recursion goes on while every stage so far projected and factored; the upper
+      // stages are projected even after it stopped (the first failure in stage order wins).
       backward = qp_.beginBackwardPass(lq_, &solution_);
+      bool factoring = backward == QpStatus::kSuccess;
       for (int k = n_ - 1; k >= lower; --k) {
-        const bool projected = project(k) == QpStatus::kSuccess;
-        if (projected && backward == QpStatus::kSuccess) backwardStep(k);
-        if (!projected && backward == QpStatus::kSuccess) backward = QpStatus::kNumericalFailure;
+        factoring = project(k) == QpStatus::kSuccess && factoring;
+        if (factoring) factoring = backwardStep(k);
       }
-      for (int k = lower - 1; k >= 0 && backward == QpStatus::kSuccess; --k) {
+      for (int k = lower - 1; k >= 0 && factoring; --k) {
         const std::atomic<int>& flag = ready_[static_cast<std::size_t>(k)];
         for (int spins = 0; flag.load(std::memory_order_acquire) == 0; ++spins) {
           if (spins < 4096) {
@@ -361,8 +364,8 @@ class SqpSolver {
             std::this_thread::yield();  // the projecting thread may have lost its core
           }
         }
-        if (projection_status_[static_cast<std::size_t>(k)] != QpStatus::kSuccess) break;
-        backwardStep(k);
+        factoring = projection_status_[static_cast<std::size_t>(k)] == QpStatus::kSuccess &&
+                    backwardStep(k);
       }
       *backward_ms = 1e3 * seconds;
     });
