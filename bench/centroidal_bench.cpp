@@ -13,6 +13,7 @@
 #include "legged_nmpc/model/robot_model.h"
 #include "legged_nmpc/ocp/centroidal_dynamics.h"
 #include "legged_nmpc/ocp/centroidal_dynamics_reference.h"
+#include "legged_nmpc/ocp/locomotion_problem.h"
 
 namespace legged_nmpc {
 namespace {
@@ -129,6 +130,27 @@ void benchAutoDiffReference(benchmark::State& state, CentroidalModelKind kind) {
   }
 }
 
+/// One RK4 interval (dt = 0.015 s) with its exact sensitivities A, B: 4 linearize() calls and
+/// the chain-rule products of rk4.h, i.e. the dynamics part of one node of the LQ approximation.
+void benchRk4Sensitivities(benchmark::State& state, CentroidalModelKind kind) {
+  const CentroidalFixture& fx = fixture();
+  static CentroidalDynamics dyn_full(fx.model, fx.legs, CentroidalModelKind::kFullCentroidal);
+  static CentroidalDynamics dyn_srbd(fx.model, fx.legs, CentroidalModelKind::kSingleRigidBody);
+  CentroidalDynamics& dyn = kind == CentroidalModelKind::kFullCentroidal ? dyn_full : dyn_srbd;
+  CentroidalRk4Adapter adapter{&dyn};
+  static CentroidalRk4 rk4;
+  static StateVector s_next;
+  static StateMatrix A;
+  static StateInputMatrix B;
+  static std::size_t i = 0;
+  for (auto _ : state) {
+    i = (i + 1) % fx.states.size();
+    rk4.stepWithSensitivities(adapter, fx.states[i], fx.inputs[i], 0.015, &s_next, &A, &B);
+    benchmark::DoNotOptimize(A.data());
+    benchmark::DoNotOptimize(B.data());
+  }
+}
+
 }  // namespace
 }  // namespace legged_nmpc
 
@@ -167,6 +189,14 @@ LEGGED_NMPC_BENCHMARK(BM_CentroidalDynamicsJacobiansSrbd);
 LEGGED_NMPC_BENCHMARK(BM_CentroidalDynamicsJacobiansFull);
 LEGGED_NMPC_BENCHMARK(BM_CentroidalDynamicsJacobiansWithFeetSrbd);
 LEGGED_NMPC_BENCHMARK(BM_CentroidalDynamicsJacobiansWithFeetFull);
+static void BM_Rk4SensitivitiesSrbd(benchmark::State& state) {
+  legged_nmpc::benchRk4Sensitivities(state, CentroidalModelKind::kSingleRigidBody);
+}
+static void BM_Rk4SensitivitiesFull(benchmark::State& state) {
+  legged_nmpc::benchRk4Sensitivities(state, CentroidalModelKind::kFullCentroidal);
+}
+LEGGED_NMPC_BENCHMARK(BM_Rk4SensitivitiesSrbd);
+LEGGED_NMPC_BENCHMARK(BM_Rk4SensitivitiesFull);
 // The AD baseline is slow: fewer repetitions keep the suite short.
 BENCHMARK(BM_CentroidalDynamicsJacobiansAutoDiffSrbd)->Apply([](benchmark::internal::Benchmark* b) {
   legged_nmpc::bench::configure(b, 200);

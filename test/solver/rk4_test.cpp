@@ -79,7 +79,7 @@ TEST(Rk4, SensitivitiesMatchCentralFiniteDifferences) {
 TEST(Rk4, RowRestrictedProductsGiveTheSameResult) {
   ToyDynamics dyn;
   Rk4Integrator<4, 2> dense;
-  Rk4Integrator<4, 2> sparse(1, 2);  // df/ds rows 1..2 only
+  Rk4Integrator<4, 2, 1, 2> sparse;  // df/ds rows 1..2 only
   std::mt19937 rng(8);
   std::normal_distribution<double> n(0.0, 1.0);
   for (int trial = 0; trial < 20; ++trial) {
@@ -128,7 +128,7 @@ TEST(Rk4, LinearScalarStepIsTheFourthOrderTaylorPolynomial) {
 
 TEST(Rk4, StepsAllocateNothing) {
   ToyDynamics dyn;
-  Rk4Integrator<4, 2> rk4(1, 2);
+  Rk4Integrator<4, 2, 1, 2> rk4;
   ToyDynamics::S s = ToyDynamics::S::Constant(0.3), x;
   ToyDynamics::U u = ToyDynamics::U::Constant(0.2);
   Eigen::Matrix<double, 4, 4> A;

@@ -141,7 +141,7 @@ inline void shiftGuess(const LocomotionProblem& problem, const SqpResult& previo
   }
   CentroidalDynamics dyn(problem.dynamicsParameters(), problem.centroidalModelKind());
   CentroidalRk4Adapter adapter{&dyn};
-  Rk4Integrator<kStateDim, kInputDim> rk4;
+  CentroidalRk4 rk4;
   for (int k = 0; k <= n; ++k) {
     const double t = problem.nodeTime(k);
     if (k == 0) {

@@ -57,6 +57,9 @@ namespace legged_nmpc {
 inline constexpr int kCentroidalDfdsRowBegin = state_index::kAngularMomentum;
 inline constexpr int kCentroidalDfdsRowCount =
     state_index::kJointPositions - state_index::kAngularMomentum;
+/// RK4 of the centroidal model, restricted to those rows.
+using CentroidalRk4 =
+    Rk4Integrator<kStateDim, kInputDim, kCentroidalDfdsRowBegin, kCentroidalDfdsRowCount>;
 
 /// Adapts CentroidalDynamics to the pointer interface of Rk4Integrator.
 struct CentroidalRk4Adapter {
@@ -74,10 +77,10 @@ struct CentroidalRk4Adapter {
 class LocomotionWorkspace : public ShootingWorkspace {
  public:
   LocomotionWorkspace(const CentroidalModelParameters& params, CentroidalModelKind kind)
-      : dynamics(params, kind), rk4(kCentroidalDfdsRowBegin, kCentroidalDfdsRowCount) {}
+      : dynamics(params, kind) {}
 
   CentroidalDynamics dynamics;             ///< this thread's dynamics (owns its cache)
-  Rk4Integrator<kStateDim, kInputDim> rk4;  ///< this thread's integrator
+  CentroidalRk4 rk4;                       ///< this thread's integrator
   StateVector s, s_next, s_pred;
   InputVector u;
   StateMatrix A;

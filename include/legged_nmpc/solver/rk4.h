@@ -16,10 +16,12 @@
 ///
 /// The products Fi * [dk/ds dk/du] dominate the cost (n x n x (n + m) each). For centroidal
 /// dynamics most rows of df/ds are structurally zero (d/dt v_com depends on the forces only,
-/// d/dt q_j = v_j), so the integrator takes the range of rows of df/ds that may be non-zero and
-/// multiplies only those: for the 24-state centroidal model that is rows 3..11, ~2.7x fewer
-/// flops. Rows outside the range MUST be zero in every df/ds the dynamics returns (a test of
-/// the dynamics checks it).
+/// d/dt q_j = v_j): with R the range of rows of df/ds that may be non-zero (3..11 of the
+/// 24-state centroidal model), every dk/ds is zero outside the rows R as well, so
+///   dk/ds (rows R) = F_R + c F_RR dk_prev/ds (rows R),   dk/du (rows R) += c F_R dk_prev/du,
+/// with F_R the rows R of F and F_RR its columns R too: 9 x 9 x 24 and 9 x 24 x 24 products
+/// instead of two 24 x 24 x 24 ones (~3.7x fewer flops), all of fixed size. Rows outside R
+/// MUST be zero in every df/ds the dynamics returns (a test of the dynamics checks it).
 ///
 /// The Dynamics type provides
 ///   void linearize(const StateVector& s, const InputVector& u, StateVector* f,
@@ -29,25 +31,26 @@
 
 #include <Eigen/Core>
 
+#include "legged_nmpc/solver/small_kernels.h"
+
 namespace legged_nmpc {
 
-/// Workspace and result of one RK4 step of an NX-state, NU-input system. Construct once per
-/// thread; step() and stepWithSensitivities() allocate nothing.
-template <int NX, int NU>
+/// Workspace and result of one RK4 step of an NX-state, NU-input system whose df/ds may be
+/// non-zero only in rows [RowBegin, RowBegin + RowCount) (all rows by default). Construct once
+/// per thread; step() and stepWithSensitivities() allocate nothing.
+template <int NX, int NU, int RowBegin = 0, int RowCount = NX>
 class Rk4Integrator {
+  static_assert(RowBegin >= 0 && RowCount > 0 && RowBegin + RowCount <= NX,
+                "the rows of df/ds must lie within the state");
+
  public:
   using StateVector = Eigen::Matrix<double, NX, 1>;
   using InputVector = Eigen::Matrix<double, NU, 1>;
   using StateMatrix = Eigen::Matrix<double, NX, NX>;
   using StateInputMatrix = Eigen::Matrix<double, NX, NU>;
 
-  /// @param dfds_row_begin, dfds_row_count  the rows of df/ds that may be non-zero (all rows by
-  ///        default). Rows outside this range must be identically zero for every (s, u).
-  explicit Rk4Integrator(int dfds_row_begin = 0, int dfds_row_count = NX)
-      : row_begin_(dfds_row_begin), row_count_(dfds_row_count) {}
-
-  int dfdsRowBegin() const { return row_begin_; }
-  int dfdsRowCount() const { return row_count_; }
+  static constexpr int dfdsRowBegin() { return RowBegin; }
+  static constexpr int dfdsRowCount() { return RowCount; }
 
   /// s+ (NX) after one step of length @p dt from @p s under constant input @p u.
   template <typename Dynamics>
@@ -70,53 +73,60 @@ class Rk4Integrator {
     const double h2 = 0.5 * dt;
     // Stage 1.
     dynamics.linearize(s, u, &k1_, &F_, &G_);
-    Ks_ = F_;
-    Ku_ = G_;
-    sum_s_ = Ks_;
-    sum_u_ = Ku_;
+    cur_ = 0;
+    sum_s_ = F_.template middleRows<RowCount>(RowBegin);
+    sum_u_ = G_;
+    Ks_[0] = sum_s_;
+    Ku_[0] = G_;
     // Stages 2 and 3: dk/ds = F (I + c dk_prev/ds), dk/du = F c dk_prev/du + G.
     stage_ = s + h2 * k1_;
     dynamics.linearize(stage_, u, &k2_, &F_, &G_);
     propagate(h2);
-    sum_s_ += 2.0 * Ks_;
-    sum_u_ += 2.0 * Ku_;
+    sum_s_ += 2.0 * Ks_[cur_];
+    sum_u_ += 2.0 * Ku_[cur_];
     stage_ = s + h2 * k2_;
     dynamics.linearize(stage_, u, &k3_, &F_, &G_);
     propagate(h2);
-    sum_s_ += 2.0 * Ks_;
-    sum_u_ += 2.0 * Ku_;
+    sum_s_ += 2.0 * Ks_[cur_];
+    sum_u_ += 2.0 * Ku_[cur_];
     // Stage 4.
     stage_ = s + dt * k3_;
     dynamics.linearize(stage_, u, &k4_, &F_, &G_);
     propagate(dt);
-    sum_s_ += Ks_;
-    sum_u_ += Ku_;
+    sum_s_ += Ks_[cur_];
+    sum_u_ += Ku_[cur_];
 
     *s_next = s + (dt / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
     A->setIdentity();
-    A->noalias() += (dt / 6.0) * sum_s_;
+    A->template middleRows<RowCount>(RowBegin) += (dt / 6.0) * sum_s_;
     B->noalias() = (dt / 6.0) * sum_u_;
   }
 
  private:
-  // Ks <- F (I + c Ks), Ku <- F c Ku + G, using only the rows [row_begin_, row_begin_+count) of
-  // F (the others are zero, so the same rows of the result are zero for Ks and equal G for Ku).
+  // Ks <- F_R + c F_RR Ks (Ks holds the rows R of dk/ds, the others are zero) and
+  // Ku <- G + c F Ku, of which only the rows R differ from G; from buffer cur_ into the other.
+  // The products run in the register-blocked kernels (Eigen's products of these odd fixed sizes
+  // cost ~2x more): Fc = c F_R first, so that both are plain C = C_in + X B.
   void propagate(double c) {
-    const int r0 = row_begin_;
-    const int nr = row_count_;
-    tmp_s_.topRows(nr).noalias() = F_.middleRows(r0, nr) * Ks_;
-    tmp_u_.topRows(nr).noalias() = F_.middleRows(r0, nr) * Ku_;
-    Ks_.setZero();
-    Ks_.middleRows(r0, nr) = F_.middleRows(r0, nr) + c * tmp_s_.topRows(nr);
-    Ku_ = G_;
-    Ku_.middleRows(r0, nr) += c * tmp_u_.topRows(nr);
+    using kernels::ld;
+    Fc_ = c * F_.template middleRows<RowCount>(RowBegin);
+    const int next = 1 - cur_;
+    kernels::gemmNN<kernels::Part::kFull, kernels::Op::kAdd>(
+        RowCount, NX, RowCount, Fc_.data() + RowBegin * RowCount, ld(Fc_), Ks_[cur_].data(),
+        ld(Ks_[cur_]), F_.data() + RowBegin, ld(F_), Ks_[next].data(), ld(Ks_[next]));
+    Ku_[next] = G_;
+    kernels::gemmNN<kernels::Part::kFull, kernels::Op::kAdd>(
+        RowCount, NU, NX, Fc_.data(), ld(Fc_), Ku_[cur_].data(), ld(Ku_[cur_]),
+        G_.data() + RowBegin, ld(G_), Ku_[next].data() + RowBegin, ld(Ku_[next]));
+    cur_ = next;
   }
 
-  int row_begin_;
-  int row_count_;
   StateVector k1_, k2_, k3_, k4_, stage_;
-  StateMatrix F_, Ks_, sum_s_, tmp_s_;
-  StateInputMatrix G_, Ku_, sum_u_, tmp_u_;
+  StateMatrix F_;
+  StateInputMatrix G_, sum_u_;
+  StateInputMatrix Ku_[2];
+  Eigen::Matrix<double, RowCount, NX> Ks_[2], sum_s_, Fc_;
+  int cur_ = 0;
 };
 
 }  // namespace legged_nmpc
