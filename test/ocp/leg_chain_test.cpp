@@ -171,6 +171,35 @@ TEST(LegChain, DerivativesMatchFiniteDifferencesOnRandomSkewChains) {
 
 // Momentum of the joint motion against the definition Σ_k (I_k ω_k + m_k p_k × ṗ_k), with the
 // link velocities from finite differences of the link poses along q + t v.
+// Joints about ±e_x, ±e_y, ±e_z take the column-rotation path of legChainKinematics (the skew
+// chains above take the general one): against the plain composition
+// R_BL[i] = R_BL[i-1] R_PJ[i] Rot(axis_i, q_i) with Eigen's AngleAxis, and finite differences.
+TEST(LegChain, CoordinateAxisJointsMatchThePlainComposition) {
+  std::mt19937 rng(41);
+  const Eigen::Vector3d axes[6] = {Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX(),
+                                   Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitY(),
+                                   Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ()};
+  for (int trial = 0; trial < 24; ++trial) {
+    LegChain leg = randomChain(rng);
+    for (int i = 0; i < 3; ++i) leg.axis_J[i] = axes[(trial + 2 * i) % 6];
+    const Eigen::Vector3d q = randomVector3(rng, 1.0);
+    LegChainData d;
+    legChainKinematics(leg, q, &d);
+    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (int i = 0; i < 3; ++i) {
+      p += R * leg.p_PJ[i];
+      R = R * leg.R_PJ[i];
+      EXPECT_LT((d.a[i] - R * leg.axis_J[i]).norm(), 1e-14) << "trial " << trial;
+      R = R * Eigen::AngleAxisd(q(i), leg.axis_J[i]).toRotationMatrix();
+      EXPECT_LT((d.R_BL[i] - R).norm(), 1e-14) << "trial " << trial << " joint " << i;
+      EXPECT_LT((d.o[i] - p).norm(), 1e-14);
+    }
+    EXPECT_LT((d.p_BF - (p + R * leg.p_LF)).norm(), 1e-14);
+    expectDerivativesMatchFiniteDifferences(leg, q, randomVector3(rng, 1.0));
+  }
+}
+
 TEST(LegChain, MomentumMatrixIsMomentumOfTheJointMotion) {
   std::mt19937 rng(904);
   for (int trial = 0; trial < 20; ++trial) {

@@ -76,6 +76,18 @@ inline Eigen::Matrix3d legJointRotation(const Eigen::Vector3d& axis, double angl
   return R;
 }
 
+namespace detail {
+/// e if @p axis is +e_e or -e_e exactly (e = 0, 1, 2), else -1.
+inline int coordinateAxis(const Eigen::Vector3d& axis) {
+  for (int e = 0; e < 3; ++e) {
+    if (std::abs(axis(e)) == 1.0 && axis((e + 1) % 3) == 0.0 && axis((e + 2) % 3) == 0.0) {
+      return e;
+    }
+  }
+  return -1;
+}
+}  // namespace detail
+
 /// Kinematics of the leg at joint angles @p q (3): link poses, joint axes/origins, foot point
 /// and its Jacobian, all in the base frame.
 inline void legChainKinematics(const LegChain& leg, const Eigen::Vector3d& q, LegChainData* d) {
@@ -88,8 +100,22 @@ inline void legChainKinematics(const LegChain& leg, const Eigen::Vector3d& q, Le
       p.noalias() += R * leg.p_PJ[i];
       R_joint.noalias() = R * leg.R_PJ[i];
     }
-    d->a[i].noalias() = R_joint * leg.axis_J[i];
-    d->R_BL[i].noalias() = R_joint * legJointRotation(leg.axis_J[i], q(i));
+    const Eigen::Vector3d& axis = leg.axis_J[i];
+    const int e = detail::coordinateAxis(axis);
+    if (e >= 0) {
+      // A joint about ±e_e (ANYmal's are all e_x): R_joint Rot(±e_e, q) only mixes the other
+      // two columns of R_joint, 12 multiplications instead of building Rot and a 3x3 product.
+      const double angle = axis(e) > 0.0 ? q(i) : -q(i);
+      const double sn = std::sin(angle), cs = std::cos(angle);
+      const int b = (e + 1) % 3, c = (e + 2) % 3;
+      d->a[i] = axis(e) * R_joint.col(e);
+      d->R_BL[i].col(e) = R_joint.col(e);
+      d->R_BL[i].col(b) = cs * R_joint.col(b) + sn * R_joint.col(c);
+      d->R_BL[i].col(c) = cs * R_joint.col(c) - sn * R_joint.col(b);
+    } else {
+      d->a[i].noalias() = R_joint * axis;
+      d->R_BL[i].noalias() = R_joint * legJointRotation(axis, q(i));
+    }
     d->o[i] = p;
     d->t[i] = p.cross(d->a[i]);
   }
