@@ -92,7 +92,8 @@ void runSqpIteration(benchmark::State& state, CentroidalModelKind kind) {
     return;
   }
   const SqpIterationStats& it = result->statistics.front();
-  state.counters["lq_ms"] = it.lq_approximation_ms;
+  state.counters["fact_ms"] = it.factorization_ms;  // wall: LQ + projection + backward
+  state.counters["lq_ms"] = it.lq_approximation_ms;    // summed over threads
   state.counters["proj_ms"] = it.projection_ms;
   state.counters["riccati_ms"] = it.riccati_ms;
   state.counters["backward_ms"] = it.backward_ms;

@@ -446,30 +446,38 @@ class FailingProblem : public LinearProblem {
   mutable std::atomic<int> calls_{0};
 };
 
+// With 1-3 threads, for a stage a lower-stage thread approximates (3) and one the backward
+// thread does itself (the last stage), while the other stages are approximated, projected and
+// factored around it (approximateAndFactor).
 TEST(SqpSolverInputs, FailingApproximationIsANumericalFailureWithTheLastIterate) {
   const LqProblem truth = makeTruth(11);
   const Trajectory xg = randomTrajectory(kLqHorizon + 1, kLqNx, 5);
   const Trajectory ug = randomTrajectory(kLqHorizon, kLqNu, 6);
   const Eigen::VectorXd x0 = Eigen::VectorXd::Ones(kLqNx);
-  {
-    FailingProblem problem(truth, 3, 1);  // fails at once: the guess is returned
-    SqpSolver sqp(problem, quiet(2));
-    const SqpResult& r = sqp.solve(x0, xg, ug);
-    EXPECT_EQ(r.status, SqpStatus::kNumericalFailure);
-    EXPECT_EQ(r.iterations, 0);
-    EXPECT_TRUE(allFinite(r));
-    EXPECT_EQ(maxDifference(r.x, xg), 0.0);
-    EXPECT_EQ(maxDifference(r.u, ug), 0.0);
-  }
-  {
-    FailingProblem problem(truth, 3, 2);  // fails at the second iteration
-    SqpSolver sqp(problem, quiet(2));
-    const SqpResult& r = sqp.solve(x0, xg, ug);
-    EXPECT_EQ(r.status, SqpStatus::kNumericalFailure);
-    EXPECT_EQ(r.iterations, 1);
-    EXPECT_TRUE(allFinite(r));
-    EXPECT_GT(maxDifference(r.x, xg), 0.1);  // the first step was taken
-    EXPECT_EQ(r.cost, r.statistics[0].cost_after);
+  for (const int stage : {3, kLqHorizon - 1}) {
+    for (const int threads : {1, 2, 3}) {
+      SCOPED_TRACE("stage " + std::to_string(stage) + ", threads " + std::to_string(threads));
+      {
+        FailingProblem problem(truth, stage, 1);  // fails at once: the guess is returned
+        SqpSolver sqp(problem, quiet(threads));
+        const SqpResult& r = sqp.solve(x0, xg, ug);
+        EXPECT_EQ(r.status, SqpStatus::kNumericalFailure);
+        EXPECT_EQ(r.iterations, 0);
+        EXPECT_TRUE(allFinite(r));
+        EXPECT_EQ(maxDifference(r.x, xg), 0.0);
+        EXPECT_EQ(maxDifference(r.u, ug), 0.0);
+      }
+      {
+        FailingProblem problem(truth, stage, 2);  // fails at the second iteration
+        SqpSolver sqp(problem, quiet(threads));
+        const SqpResult& r = sqp.solve(x0, xg, ug);
+        EXPECT_EQ(r.status, SqpStatus::kNumericalFailure);
+        EXPECT_EQ(r.iterations, 1);
+        EXPECT_TRUE(allFinite(r));
+        EXPECT_GT(maxDifference(r.x, xg), 0.1);  // the first step was taken
+        EXPECT_EQ(r.cost, r.statistics[0].cost_after);
+      }
+    }
   }
 }
 
@@ -501,9 +509,9 @@ TEST(SqpSolverInputs, RejectedStepsAreALineSearchFailure) {
   EXPECT_GT(r.K[0].norm(), 0.0);
 }
 
-// Also with the projection pipelined over 2 and 3 threads (projectAndBackward), for a failing
-// stage the projecting threads handle (2) and one the backward thread projects itself (the last
-// stage with two rows).
+// Also with the projection pipelined over 2 and 3 threads (approximateAndFactor), for a failing
+// stage the lower-stage threads handle (2) and one the backward thread projects itself (the
+// last stage with two rows).
 TEST(SqpSolverInputs, RankDeficientEqualitiesAreAQpFailure) {
   for (const bool late : {false, true}) {
     for (int threads : {1, 2, 3}) {

@@ -59,11 +59,14 @@ struct SqpIterationStats {
   int line_search_trials = 0;               ///< Trial points evaluated.
   FilterStepType step_type = FilterStepType::kNone;  ///< Branch of Algorithm 1 that accepted.
   QpStatus qp_status = QpStatus::kSuccess;           ///< Status of this iteration's QP.
-  double lq_approximation_ms = 0.0;  ///< LQ approximation of all stages (parallel).
-  /// Equality projection and, pipelined with it, the Riccati backward pass (wall time; the
-  /// backward pass runs on the last thread as the stages are projected, see SqpSolver).
-  double projection_ms = 0.0;
-  double backward_ms = 0.0;  ///< Time of the backward steps inside projection_ms.
+  /// Wall time of the pipelined section: LQ approximation, equality projection and Riccati
+  /// backward pass (they overlap when multithreaded, see SqpSolver::approximateAndFactor).
+  double factorization_ms = 0.0;
+  /// Time spent in the LQ approximation of all nodes, summed over threads (with one thread,
+  /// its part of factorization_ms; with T threads it can exceed that wall time).
+  double lq_approximation_ms = 0.0;
+  double projection_ms = 0.0;  ///< Time spent in the equality projection, summed over threads.
+  double backward_ms = 0.0;    ///< Time of the backward steps (one thread, serial).
   double riccati_ms = 0.0;   ///< Riccati forward pass + back-substitution (gains, multipliers).
   double line_search_ms = 0.0;       ///< All trial evaluations of the line search (parallel).
   double total_ms = 0.0;             ///< The whole iteration.

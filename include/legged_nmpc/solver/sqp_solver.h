@@ -7,9 +7,10 @@
 ///   1. LQ approximation of every stage (parallel over nodes, one ShootingWorkspace per thread),
 ///      with δx_0 = x̂ − x_0: the initial state enters as a constraint of the QP, it is not
 ///      overwritten, so a full step (α = 1) makes x_0 = x̂ and a partial one moves it there.
-///   2. QP: equality projection (eqs. 24-25, parallel over stages) + Riccati recursion +
-///      back-substitution
-///      (RiccatiSolver's three phases, timed separately).
+///   2. QP: equality projection (eqs. 24-25) + Riccati recursion + back-substitution
+///      (RiccatiSolver's three phases). Steps 1 and 2 are pipelined: each stage is projected
+///      right after its approximation, by the same thread, and the backward pass follows the
+///      stages as they are ready (approximateAndFactor); the back-substitution is parallel.
 ///   3. Filter line search, Algorithm 1 (filter_line_search.h), on the merit
 ///        φ(x, u) = Σ_{k<N} l_k(x_k, u_k) + l_N(x_N),
 ///        θ(x, u) = sqrt(‖x̂ − x_0‖² + Σ_{k<N} Δt_k (‖F_k(x_k, u_k) − x_{k+1}‖² + ‖h_k(x_k, u_k)‖²)),
@@ -102,6 +103,8 @@ class SqpSolver {
     ok_.assign(static_cast<std::size_t>(n_ + 1), 0);
     projection_status_.assign(static_cast<std::size_t>(n_), QpStatus::kSuccess);
     ready_ = std::vector<std::atomic<int>>(static_cast<std::size_t>(n_));
+    lq_seconds_.assign(static_cast<std::size_t>(settings_.num_threads), 0.0);
+    projection_seconds_ = lq_seconds_;
     dt_.assign(static_cast<std::size_t>(n_), 0.0);
     result_.time.assign(static_cast<std::size_t>(n_ + 1), 0.0);
     result_.x = x_;
@@ -155,22 +158,20 @@ class SqpSolver {
     for (int iteration = 0; iteration < settings_.max_iterations; ++iteration) {
       SqpIterationStats stats;
       const auto t0 = Clock::now();
-      const bool approximated = approximate(&merit);
-      const auto t1 = Clock::now();
+      // The feedback gains (a nu x nu x nx product per stage) are only needed from the last QP:
+      // computed in the last allowed iteration, or afterwards if the solve ends earlier.
+      gains_computed_ = settings_.use_feedback_policy && iteration + 1 == settings_.max_iterations;
+      qp_.setComputeFeedbackGains(gains_computed_);
+      QpStatus qp = QpStatus::kSuccess;
+      const bool approximated = approximateAndFactor(&merit, &qp, &stats);
+      const auto t2 = Clock::now();
+      stats.factorization_ms = milliseconds(t0, t2);
       if (!approximated) {
         status = SqpStatus::kNumericalFailure;
         break;
       }
       stats.cost = merit.cost;
       stats.constraint_violation = merit.violation;
-      stats.lq_approximation_ms = milliseconds(t0, t1);
-
-      // The feedback gains (a nu x nu x nx product per stage) are only needed from the last QP:
-      // computed in the last allowed iteration, or afterwards if the solve ends earlier.
-      gains_computed_ = settings_.use_feedback_policy && iteration + 1 == settings_.max_iterations;
-      qp_.setComputeFeedbackGains(gains_computed_);
-      QpStatus qp = projectAndBackward(&stats.backward_ms);
-      const auto t2 = Clock::now();
       if (qp == QpStatus::kSuccess) {
         qp = qp_.forwardPass(lq_, &solution_);
         if (hasSolution(qp)) {
@@ -179,7 +180,6 @@ class SqpSolver {
         }
       }
       const auto t3 = Clock::now();
-      stats.projection_ms = milliseconds(t1, t2);
       stats.riccati_ms = milliseconds(t2, t3);
       stats.qp_status = qp;
       last_qp = qp;
@@ -300,80 +300,124 @@ class SqpSolver {
     return ok;
   }
 
-  // Backward step time / projection time per stage on the trot problem (290 / 446 us), used to
-  // split the stages in projectAndBackward() (0.8, the ratio measured inside the SQP, was not
-  // faster: 1.29 vs 1.28 ms per SRBD iteration with 2 threads).
-  static constexpr double kBackwardToProjectionRatio = 0.65;
+  // Time of a backward step / time of the LQ approximation + projection of a stage, used to
+  // split the stages in approximateAndFactor(). Measured per stage on the SRBD trot problem:
+  // 4.2 / (10.5 + 7.0) us = 0.24, but 0.3 is faster (SRBD, 2 threads, 4 interleaved runs:
+  // 1.12 ms vs 1.19 ms at 0.23 and 1.23 ms at 0.15): the lower-stage thread should finish
+  // last, because the last thread is released by a spin, the caller after a wait that may
+  // block (thread_pool.h).
+  static constexpr double kBackwardToStageRatio = 0.3;
 
-  // Equality projection of every stage pipelined with the Riccati backward pass, which needs at
-  // stage k only projected stage k (and the value function of k + 1). The last of the T threads
-  // projects the upper stages [K, N) from the end and runs each backward step right after its
-  // projection (the stage's data still in its cache); the other threads project the lower stages
-  // [0, K) from K - 1 down (round robin), publishing each one in ready_, and the last thread
-  // continues the backward pass through them as they become ready. With the backward/projection
-  // time ratio r, both sides finish together for K = N (1 + r)(T - 1) / T. Which thread
-  // computes what does not change any result (per-stage work, fixed order of the recursion).
-  // Writes the time spent in backward steps to *backward_ms. Returns the first projection failure
-  // (in stage order), else the backward pass's status.
-  QpStatus projectAndBackward(double* backward_ms) {
-    *backward_ms = 0.0;
-    QpStatus s = qp_.checkDimensions(lq_);
-    if (s != QpStatus::kSuccess) return s;
+  // LQ approximation, equality projection and Riccati backward pass in one pipelined parallel
+  // section. Each stage is approximated and projected right away by the same thread (its LQ
+  // data, ~25 kB, still in that core's cache), and the backward step at stage k needs only
+  // projected stage k (and the value function of k + 1). The last of the T threads does the
+  // terminal node, then approximates and projects the upper stages [K, N) from the end and runs
+  // each backward step right after; the other threads do the lower stages [0, K) from K - 1
+  // down (round robin), publishing each one in ready_, and the last thread continues the
+  // backward pass through them as they become ready. With r = backward time / (approximation +
+  // projection) time per stage, both sides finish together for K = N (1 + r)(T - 1) / T. Which
+  // thread computes what changes no result (per-stage work into per-stage slots, fixed order of
+  // the recursion and of the merit sums), so results are bit-identical for any thread count.
+  // Returns false if a stage's approximation failed (non-finite data); otherwise the merit of
+  // the iterate and, in *qp, the first projection failure (in stage order) or the backward
+  // pass's status. Writes the per-phase times into *stats.
+  bool approximateAndFactor(Merit* merit_out, QpStatus* qp, SqpIterationStats* stats) {
+    lq_.dx0() = x_hat_ - x_[0];
+    QpStatus backward = qp_.checkDimensions(lq_);
     const int threads = pool_.numThreads();
     const int lower = threads == 1 ? 0
                                    : std::min(n_, static_cast<int>(std::lround(
-                                                      n_ * (1.0 + kBackwardToProjectionRatio) *
+                                                      n_ * (1.0 + kBackwardToStageRatio) *
                                                       (threads - 1) / threads)));
     for (int k = 0; k < n_; ++k) ready_[static_cast<std::size_t>(k)].store(0);
-    QpStatus backward = QpStatus::kSuccess;
+    const bool dimensions_ok = backward == QpStatus::kSuccess;
+    double backward_seconds = 0.0;
     pool_.parallelFor(threads, [&](int /*begin*/, int /*end*/, int thread) {
-      ProjectionScratch& scratch = projection_scratch_[static_cast<std::size_t>(thread)];
-      auto project = [&](int k) {
-        const QpStatus sk = qp_.projectStage(lq_, k, scratch);
-        projection_status_[static_cast<std::size_t>(k)] = sk;
+      const auto t = static_cast<std::size_t>(thread);
+      ShootingWorkspace& ws = *workspaces_[t];
+      ProjectionScratch& scratch = projection_scratch_[t];
+      double lq_seconds = 0.0, projection_seconds = 0.0;
+      // Approximates node k (the terminal node for k = N) and projects stage k < N; the stage's
+      // status is kNumericalFailure if its approximation failed.
+      auto stage = [&](int k) {
+        const auto i = static_cast<std::size_t>(k);
+        const auto t0 = Clock::now();
+        evaluation_[i] = StageEvaluation{};
+        const bool ok =
+            k < n_ ? problem_.approximateStage(k, x_[i], u_[i], x_[i + 1], ws, &lq_.stage(k),
+                                               &evaluation_[i])
+                   : problem_.approximateTerminal(x_[i], ws, &lq_.terminal(), &evaluation_[i]);
+        ok_[i] = ok ? 1 : 0;
+        const auto t1 = Clock::now();
+        lq_seconds += std::chrono::duration<double>(t1 - t0).count();
+        if (k == n_) return ok ? QpStatus::kSuccess : QpStatus::kNumericalFailure;
+        QpStatus sk = QpStatus::kNumericalFailure;
+        if (ok && dimensions_ok) {
+          sk = qp_.projectStage(lq_, k, scratch);
+          projection_seconds += std::chrono::duration<double>(Clock::now() - t1).count();
+        }
+        projection_status_[i] = sk;
         return sk;
       };
-      if (thread + 1 < threads) {  // a projecting thread: lower stages, from the top
+      if (thread + 1 < threads) {  // a lower-stage thread, from the top
         for (int k = lower - 1 - thread; k >= 0; k -= threads - 1) {
-          project(k);
+          stage(k);
           ready_[static_cast<std::size_t>(k)].store(1, std::memory_order_release);
         }
-        return;
-      }
-      double seconds = 0.0;
-      auto backwardStep = [&](int k) {
-        const auto t0 = Clock::now();
-        backward = qp_.backwardStage(k, &solution_);
-        seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-        return backward == QpStatus::kSuccess;
-      };
-      // The recursion goes on while every stage so far projected and factored; the upper
-      // stages are projected even after it stopped (the first failure in stage order wins).
-      backward = qp_.beginBackwardPass(lq_, &solution_);
-      bool factoring = backward == QpStatus::kSuccess;
-      for (int k = n_ - 1; k >= lower; --k) {
-        factoring = project(k) == QpStatus::kSuccess && factoring;
-        if (factoring) factoring = backwardStep(k);
-      }
-      for (int k = lower - 1; k >= 0 && factoring; --k) {
-        const std::atomic<int>& flag = ready_[static_cast<std::size_t>(k)];
-        for (int spins = 0; flag.load(std::memory_order_acquire) == 0; ++spins) {
-          if (spins < 4096) {
-            ThreadPool::pause();
-          } else {
-            std::this_thread::yield();  // the projecting thread may have lost its core
-          }
+      } else {
+        auto backwardStep = [&](int k) {
+          const auto t0 = Clock::now();
+          backward = qp_.backwardStage(k, &solution_);
+          backward_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+          return backward == QpStatus::kSuccess;
+        };
+        // The recursion goes on while every stage so far was approximated, projected and
+        // factored; the upper stages are still approximated after it stopped.
+        bool factoring = stage(n_) == QpStatus::kSuccess && dimensions_ok;
+        if (factoring) {
+          backward = qp_.beginBackwardPass(lq_, &solution_);
+          factoring = backward == QpStatus::kSuccess;
         }
-        factoring = projection_status_[static_cast<std::size_t>(k)] == QpStatus::kSuccess &&
-                    backwardStep(k);
+        for (int k = n_ - 1; k >= lower; --k) {
+          factoring = stage(k) == QpStatus::kSuccess && factoring;
+          if (factoring) factoring = backwardStep(k);
+        }
+        for (int k = lower - 1; k >= 0 && factoring; --k) {
+          const std::atomic<int>& flag = ready_[static_cast<std::size_t>(k)];
+          for (int spins = 0; flag.load(std::memory_order_acquire) == 0; ++spins) {
+            if (spins < 4096) {
+              ThreadPool::pause();
+            } else {
+              std::this_thread::yield();  // the other thread may have lost its core
+            }
+          }
+          factoring = projection_status_[static_cast<std::size_t>(k)] == QpStatus::kSuccess &&
+                      backwardStep(k);
+        }
       }
-      *backward_ms = 1e3 * seconds;
+      lq_seconds_[t] = lq_seconds;
+      projection_seconds_[t] = projection_seconds;
     });
-    for (int k = 0; k < n_; ++k) {
-      const QpStatus sk = projection_status_[static_cast<std::size_t>(k)];
-      if (sk != QpStatus::kSuccess) return qp_.reportProjectionFailure(sk, k);
+    stats->lq_approximation_ms = 0.0;
+    stats->projection_ms = 0.0;
+    for (int t = 0; t < threads; ++t) {
+      stats->lq_approximation_ms += 1e3 * lq_seconds_[static_cast<std::size_t>(t)];
+      stats->projection_ms += 1e3 * projection_seconds_[static_cast<std::size_t>(t)];
     }
-    return backward;
+    stats->backward_ms = 1e3 * backward_seconds;
+    if (!allOk()) return false;
+    *merit_out = merit(evaluation_, x_[0]);
+    if (!std::isfinite(merit_out->cost) || !std::isfinite(merit_out->violation)) return false;
+    *qp = backward;
+    for (int k = 0; k < n_ && *qp != QpStatus::kInvalidDimensions; ++k) {
+      const QpStatus sk = projection_status_[static_cast<std::size_t>(k)];
+      if (sk != QpStatus::kSuccess) {
+        *qp = qp_.reportProjectionFailure(sk, k);
+        break;
+      }
+    }
+    return true;
   }
 
   // Back-substitution (inputs, gains, multipliers), parallel over stages: the costates first,
@@ -394,26 +438,6 @@ class SqpSolver {
       if (sk != QpStatus::kSuccess) return qp_.reportRecoveryFailure(sk, k);
     }
     return QpStatus::kSuccess;
-  }
-
-  // LQ approximation of all stages around (x_, u_) into lq_; merit of the iterate.
-  bool approximate(Merit* merit_out) {
-    pool_.parallelFor(n_ + 1, [this](int begin, int end, int thread) {
-      ShootingWorkspace& ws = *workspaces_[static_cast<std::size_t>(thread)];
-      for (int k = begin; k < end; ++k) {
-        const auto i = static_cast<std::size_t>(k);
-        evaluation_[i] = StageEvaluation{};
-        const bool ok =
-            k < n_ ? problem_.approximateStage(k, x_[i], u_[i], x_[i + 1], ws, &lq_.stage(k),
-                                               &evaluation_[i])
-                   : problem_.approximateTerminal(x_[i], ws, &lq_.terminal(), &evaluation_[i]);
-        ok_[i] = ok ? 1 : 0;
-      }
-    });
-    lq_.dx0() = x_hat_ - x_[0];
-    if (!allOk()) return false;
-    *merit_out = merit(evaluation_, x_[0]);
-    return std::isfinite(merit_out->cost) && std::isfinite(merit_out->violation);
   }
 
   // Merit of (x_, u_) + alpha (dx, du) into x_trial_, u_trial_.
@@ -522,14 +546,15 @@ class SqpSolver {
     if (!settings_.verbose) return;
     if (iteration == 0) {
       std::printf(
-          "%4s %13s %10s %11s %10s %8s %10s %14s %6s %6s %6s %6s %7s\n", "iter", "cost", "theta",
-          "dphi", "step_rms", "alpha", "type", "qp", "lq_ms", "prj_ms", "ric_ms", "ls_ms", "ms");
+          "%4s %13s %10s %11s %10s %8s %10s %14s %6s %6s %6s %6s %6s %7s\n", "iter", "cost",
+          "theta", "dphi", "step_rms", "alpha", "type", "qp", "lq_ms", "prj_ms", "fac_ms",
+          "ric_ms", "ls_ms", "ms");
     }
-    std::printf("%4d %13.6e %10.3e %11.3e %10.3e %8.5f %10s %14s %6.3f %6.3f %6.3f %6.3f %7.3f\n",
-                iteration + 1, s.cost, s.constraint_violation, s.directional_derivative,
-                s.step_rms, s.alpha, to_string(s.step_type), to_string(s.qp_status).c_str(),
-                s.lq_approximation_ms, s.projection_ms, s.riccati_ms, s.line_search_ms,
-                s.total_ms);
+    std::printf(
+        "%4d %13.6e %10.3e %11.3e %10.3e %8.5f %10s %14s %6.3f %6.3f %6.3f %6.3f %6.3f %7.3f\n",
+        iteration + 1, s.cost, s.constraint_violation, s.directional_derivative, s.step_rms,
+        s.alpha, to_string(s.step_type), to_string(s.qp_status).c_str(), s.lq_approximation_ms,
+        s.projection_ms, s.factorization_ms, s.riccati_ms, s.line_search_ms, s.total_ms);
   }
 
   const ShootingProblem& problem_;
@@ -544,7 +569,8 @@ class SqpSolver {
   std::vector<ProjectionScratch> projection_scratch_;  // one per thread
   std::vector<RiccatiSolver::RecoveryScratch> recovery_scratch_;  // one per thread
   std::vector<QpStatus> projection_status_;  // per stage, of the last projection / recover()
-  std::vector<std::atomic<int>> ready_;      // per stage: projected (projectAndBackward)
+  std::vector<std::atomic<int>> ready_;      // per stage: projected (approximateAndFactor)
+  std::vector<double> lq_seconds_, projection_seconds_;  // per thread (approximateAndFactor)
   std::vector<std::unique_ptr<ShootingWorkspace>> workspaces_;
 
   std::vector<Eigen::VectorXd> x_, u_;              // current iterate
