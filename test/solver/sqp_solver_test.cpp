@@ -305,7 +305,7 @@ TEST(SqpSolverNonlinear, ResultsAreBitIdenticalForAnyThreadCount) {
   badGuess(problem, &xg, &ug);
   SqpSolver one(problem, quiet(1));
   const SqpResult& a = one.solve(kStart, xg, ug);
-  for (int threads : {2, 3}) {
+  for (int threads : {2, 3, 4}) {
     SqpSolver many(problem, quiet(threads));
     EXPECT_EQ(many.numThreads(), threads);
     const SqpResult& b = many.solve(kStart, xg, ug);
@@ -316,6 +316,7 @@ TEST(SqpSolverNonlinear, ResultsAreBitIdenticalForAnyThreadCount) {
     EXPECT_EQ(maxDifference(a.x, b.x), 0.0);
     EXPECT_EQ(maxDifference(a.u, b.u), 0.0);
     EXPECT_EQ(maxDifference(a.lambda, b.lambda), 0.0);
+    EXPECT_EQ(maxDifference(a.nu, b.nu), 0.0);
     for (std::size_t k = 0; k < a.K.size(); ++k) EXPECT_EQ((a.K[k] - b.K[k]).norm(), 0.0);
     for (std::size_t i = 0; i < a.statistics.size(); ++i) {
       EXPECT_EQ(a.statistics[i].cost, b.statistics[i].cost);

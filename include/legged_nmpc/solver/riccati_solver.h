@@ -175,22 +175,31 @@ class RiccatiSolver {
   /// The forward pass after the backward pass: writes solution->dx; kRegularized if any input
   /// Hessian needed a shift.
   QpStatus forwardPass(const LqProblem& problem, LqSolution* solution) {
+    beginForwardPass(problem, solution);
+    for (int k = 0; k < dims_.horizon(); ++k) forwardStage(k, solution);
+    return endForwardPass(solution);
+  }
+  /// forwardPass() split for callers that overlap it with the back-substitution:
+  /// beginForwardPass() (dx_0), forwardStage(k) for k = 0..N-1 in this order (dx_{k+1}), then
+  /// endForwardPass() (the status). Allocation-free.
+  void beginForwardPass(const LqProblem& problem, LqSolution* solution) const {
+    solution->dx[0] = problem.dx0();
+  }
+  void forwardStage(int k, LqSolution* solution) {
     LqSolution& sol = *solution;
-    const int n_stages = dims_.horizon();
-    sol.dx[0] = problem.dx0();
-    for (int k = 0; k < n_stages; ++k) {
-      const ProjectedStage& ps = projection_.projected(k);
-      Workspace& ws = ws_;
-      Gains& gk = gains_[static_cast<std::size_t>(k)];
-      const int m = ps.m, nx = ps.nx;
-      auto ux = ws.ux.head(m + nx);
-      ux.tail(nx) = sol.dx[k];
-      ux.head(m) = gk.kk.tail(m);
-      ux.head(m).noalias() += gk.KK.bottomRows(m) * sol.dx[k];
-      sol.dx[k + 1] = ps.b;
-      sol.dx[k + 1].noalias() += ps.BA.leftCols(m + nx) * ux;
-    }
-    if (!sol.dx[n_stages].allFinite() || !sol.P[0].allFinite() || !sol.p[0].allFinite()) {
+    const ProjectedStage& ps = projection_.projected(k);
+    const Gains& gk = gains_[static_cast<std::size_t>(k)];
+    const int m = ps.m, nx = ps.nx;
+    auto ux = ws_.ux.head(m + nx);
+    ux.tail(nx) = sol.dx[k];
+    ux.head(m) = gk.kk.tail(m);
+    ux.head(m).noalias() += gk.KK.bottomRows(m) * sol.dx[k];
+    sol.dx[k + 1] = ps.b;
+    sol.dx[k + 1].noalias() += ps.BA.leftCols(m + nx) * ux;
+  }
+  QpStatus endForwardPass(const LqSolution* solution) {
+    const LqSolution& sol = *solution;
+    if (!sol.dx[dims_.horizon()].allFinite() || !sol.P[0].allFinite() || !sol.p[0].allFinite()) {
       return fail(QpStatus::kNumericalFailure, 0);
     }
     return info_.num_regularized_stages > 0 ? QpStatus::kRegularized : QpStatus::kSuccess;

@@ -8,9 +8,9 @@
 ///      with δx_0 = x̂ − x_0: the initial state enters as a constraint of the QP, it is not
 ///      overwritten, so a full step (α = 1) makes x_0 = x̂ and a partial one moves it there.
 ///   2. QP: equality projection (eqs. 24-25) + Riccati recursion + back-substitution
-///      (RiccatiSolver's three phases). Steps 1 and 2 are pipelined: each stage is projected
-///      right after its approximation, by the same thread, and the backward pass follows the
-///      stages as they are ready (approximateAndFactor); the back-substitution is parallel.
+///      (RiccatiSolver's three phases). Steps 1 and 2 are pipelined (approximateAndSolveQp):
+///      each stage is projected right after its approximation, by the same thread, the backward
+///      pass follows the stages as they are ready, and the back-substitution the forward pass.
 ///   3. Filter line search, Algorithm 1 (filter_line_search.h), on the merit
 ///        φ(x, u) = Σ_{k<N} l_k(x_k, u_k) + l_N(x_N),
 ///        θ(x, u) = sqrt(‖x̂ − x_0‖² + Σ_{k<N} Δt_k (‖F_k(x_k, u_k) − x_{k+1}‖² + ‖h_k(x_k, u_k)‖²)),
@@ -103,6 +103,8 @@ class SqpSolver {
     ok_.assign(static_cast<std::size_t>(n_ + 1), 0);
     projection_status_.assign(static_cast<std::size_t>(n_), QpStatus::kSuccess);
     ready_ = std::vector<std::atomic<int>>(static_cast<std::size_t>(n_));
+    claimed_ = std::vector<std::atomic<int>>(static_cast<std::size_t>(n_));
+    recovery_status_.assign(static_cast<std::size_t>(n_), QpStatus::kSuccess);
     lq_seconds_.assign(static_cast<std::size_t>(settings_.num_threads), 0.0);
     projection_seconds_ = lq_seconds_;
     dt_.assign(static_cast<std::size_t>(n_), 0.0);
@@ -163,24 +165,14 @@ class SqpSolver {
       gains_computed_ = settings_.use_feedback_policy && iteration + 1 == settings_.max_iterations;
       qp_.setComputeFeedbackGains(gains_computed_);
       QpStatus qp = QpStatus::kSuccess;
-      const bool approximated = approximateAndFactor(&merit, &qp, &stats);
-      const auto t2 = Clock::now();
-      stats.factorization_ms = milliseconds(t0, t2);
+      const bool approximated = approximateAndSolveQp(t0, &merit, &qp, &stats);
+      const auto t3 = Clock::now();
       if (!approximated) {
         status = SqpStatus::kNumericalFailure;
         break;
       }
       stats.cost = merit.cost;
       stats.constraint_violation = merit.violation;
-      if (qp == QpStatus::kSuccess) {
-        qp = qp_.forwardPass(lq_, &solution_);
-        if (hasSolution(qp)) {
-          const QpStatus recovered = recover();
-          if (recovered != QpStatus::kSuccess) qp = recovered;
-        }
-      }
-      const auto t3 = Clock::now();
-      stats.riccati_ms = milliseconds(t2, t3);
       stats.qp_status = qp;
       last_qp = qp;
       if (!hasSolution(qp)) {
@@ -301,75 +293,115 @@ class SqpSolver {
   }
 
   // Time of a backward step / time of the LQ approximation + projection of a stage, used to
-  // split the stages in approximateAndFactor(). Measured per stage on the SRBD trot problem:
+  // split the stages in approximateAndSolveQp(). Measured per stage on the SRBD trot problem:
   // 4.2 / (10.5 + 7.0) us = 0.24, but 0.3 is faster (SRBD, 2 threads, 4 interleaved runs:
   // 1.12 ms vs 1.19 ms at 0.23 and 1.23 ms at 0.15): the lower-stage thread should finish
   // last, because the last thread is released by a spin, the caller after a wait that may
   // block (thread_pool.h).
   static constexpr double kBackwardToStageRatio = 0.3;
 
-  // LQ approximation, equality projection and Riccati backward pass in one pipelined parallel
-  // section. Each stage is approximated and projected right away by the same thread (its LQ
-  // data, ~25 kB, still in that core's cache), and the backward step at stage k needs only
-  // projected stage k (and the value function of k + 1). The last of the T threads does the
-  // terminal node, then approximates and projects the upper stages [K, N) from the end and runs
-  // each backward step right after; the other threads do the lower stages [0, K) from K - 1
-  // down (round robin), publishing each one in ready_, and the last thread continues the
-  // backward pass through them as they become ready. With r = backward time / (approximation +
-  // projection) time per stage, both sides finish together for K = N (1 + r)(T - 1) / T. Which
-  // thread computes what changes no result (per-stage work into per-stage slots, fixed order of
-  // the recursion and of the merit sums), so results are bit-identical for any thread count.
-  // Returns false if a stage's approximation failed (non-finite data); otherwise the merit of
-  // the iterate and, in *qp, the first projection failure (in stage order) or the backward
-  // pass's status. Writes the per-phase times into *stats.
-  bool approximateAndFactor(Merit* merit_out, QpStatus* qp, SqpIterationStats* stats) {
+  // One SQP iteration's LQ approximation and QP solution in one pipelined parallel section.
+  //  - Approximation, projection, backward pass: each stage is approximated and projected right
+  //    away by the same thread (its LQ data, ~25 kB, still in that core's cache), and the
+  //    backward step at stage k needs only projected stage k (and the value function of k+1).
+  //    The last of the T threads does the terminal node, then approximates and projects the
+  //    upper stages [K, N) from the end and runs each backward step right after; the other
+  //    threads do the lower stages [0, K) from K - 1 down (round robin), publishing each one in
+  //    ready_, and the last thread continues the backward pass through them as they become
+  //    ready. With r = backward time / (approximation + projection) time per stage, both sides
+  //    finish together for K = N (1 + r)(T - 1) / T.
+  //  - Forward pass and back-substitution: the last thread (whose cache holds the gains) runs
+  //    the forward pass and publishes its progress in forward_progress_; the other threads
+  //    recover stages from 0 up right behind it (unit k needs dx_k and dx_{k+1}), and the last
+  //    thread, once through, recovers from N - 1 down. A unit is claimed by exchanging its flag
+  //    in claimed_; each side stops at the first unit the other side has claimed.
+  // Which thread computes what changes no result (per-stage work into per-stage slots, fixed
+  // order of the recursions and of the merit sums), so results are bit-identical for any thread
+  // count. Returns false if a node's approximation failed or the merit is not finite; otherwise
+  // the merit of the iterate and, in *qp, the QP's status (the first projection failure in stage
+  // order, else the backward pass's, the forward pass's, or the first recovery failure). Writes
+  // the per-phase times into *stats (@p t0: start of the iteration).
+  bool approximateAndSolveQp(Clock::time_point t0, Merit* merit_out, QpStatus* qp,
+                             SqpIterationStats* stats) {
     lq_.dx0() = x_hat_ - x_[0];
     QpStatus backward = qp_.checkDimensions(lq_);
+    QpStatus forward = QpStatus::kSuccess;
     const int threads = pool_.numThreads();
     const int lower = threads == 1 ? 0
                                    : std::min(n_, static_cast<int>(std::lround(
                                                       n_ * (1.0 + kBackwardToStageRatio) *
                                                       (threads - 1) / threads)));
-    for (int k = 0; k < n_; ++k) ready_[static_cast<std::size_t>(k)].store(0);
+    for (int k = 0; k < n_; ++k) {
+      ready_[static_cast<std::size_t>(k)].store(0, std::memory_order_relaxed);
+      claimed_[static_cast<std::size_t>(k)].store(0, std::memory_order_relaxed);
+    }
+    forward_progress_.store(0, std::memory_order_relaxed);
+    next_low_unit_.store(0, std::memory_order_relaxed);
     const bool dimensions_ok = backward == QpStatus::kSuccess;
     double backward_seconds = 0.0;
+    Clock::time_point backward_end = t0;
     pool_.parallelFor(threads, [&](int /*begin*/, int /*end*/, int thread) {
       const auto t = static_cast<std::size_t>(thread);
       ShootingWorkspace& ws = *workspaces_[t];
       ProjectionScratch& scratch = projection_scratch_[t];
+      RiccatiSolver::RecoveryScratch& recovery = recovery_scratch_[t];
       double lq_seconds = 0.0, projection_seconds = 0.0;
       // Approximates node k (the terminal node for k = N) and projects stage k < N; the stage's
       // status is kNumericalFailure if its approximation failed.
       auto stage = [&](int k) {
         const auto i = static_cast<std::size_t>(k);
-        const auto t0 = Clock::now();
+        const auto s0 = Clock::now();
         evaluation_[i] = StageEvaluation{};
         const bool ok =
             k < n_ ? problem_.approximateStage(k, x_[i], u_[i], x_[i + 1], ws, &lq_.stage(k),
                                                &evaluation_[i])
                    : problem_.approximateTerminal(x_[i], ws, &lq_.terminal(), &evaluation_[i]);
         ok_[i] = ok ? 1 : 0;
-        const auto t1 = Clock::now();
-        lq_seconds += std::chrono::duration<double>(t1 - t0).count();
+        const auto s1 = Clock::now();
+        lq_seconds += std::chrono::duration<double>(s1 - s0).count();
         if (k == n_) return ok ? QpStatus::kSuccess : QpStatus::kNumericalFailure;
         QpStatus sk = QpStatus::kNumericalFailure;
         if (ok && dimensions_ok) {
           sk = qp_.projectStage(lq_, k, scratch);
-          projection_seconds += std::chrono::duration<double>(Clock::now() - t1).count();
+          projection_seconds += std::chrono::duration<double>(Clock::now() - s1).count();
         }
         projection_status_[i] = sk;
         return sk;
+      };
+      // Back-substitution unit k: costates k + 1 (and 0) and stage k; false if the other side
+      // already claimed it.
+      auto recoverUnit = [&](int k) {
+        if (claimed_[static_cast<std::size_t>(k)].exchange(1, std::memory_order_acq_rel) != 0) {
+          return false;
+        }
+        if (k == 0) qp_.recoverCostate(0, &solution_);
+        qp_.recoverCostate(k + 1, &solution_);
+        recovery_status_[static_cast<std::size_t>(k)] =
+            qp_.recoverStage(lq_, k, &solution_, recovery);
+        return true;
       };
       if (thread + 1 < threads) {  // a lower-stage thread, from the top
         for (int k = lower - 1 - thread; k >= 0; k -= threads - 1) {
           stage(k);
           ready_[static_cast<std::size_t>(k)].store(1, std::memory_order_release);
         }
+        for (;;) {
+          const int k = next_low_unit_.fetch_add(1, std::memory_order_relaxed);
+          if (k >= n_) break;
+          int progress = 0;
+          for (int spins = 0;
+               (progress = forward_progress_.load(std::memory_order_acquire)) >= 0 &&
+               progress < k + 1;
+               ++spins) {
+            waitHint(spins);
+          }
+          if (progress < 0 || !recoverUnit(k)) break;  // no QP solution / the other side's
+        }
       } else {
         auto backwardStep = [&](int k) {
-          const auto t0 = Clock::now();
+          const auto b0 = Clock::now();
           backward = qp_.backwardStage(k, &solution_);
-          backward_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+          backward_seconds += std::chrono::duration<double>(Clock::now() - b0).count();
           return backward == QpStatus::kSuccess;
         };
         // The recursion goes on while every stage so far was approximated, projected and
@@ -385,20 +417,30 @@ class SqpSolver {
         }
         for (int k = lower - 1; k >= 0 && factoring; --k) {
           const std::atomic<int>& flag = ready_[static_cast<std::size_t>(k)];
-          for (int spins = 0; flag.load(std::memory_order_acquire) == 0; ++spins) {
-            if (spins < 4096) {
-              ThreadPool::pause();
-            } else {
-              std::this_thread::yield();  // the other thread may have lost its core
-            }
-          }
+          for (int spins = 0; flag.load(std::memory_order_acquire) == 0; ++spins) waitHint(spins);
           factoring = projection_status_[static_cast<std::size_t>(k)] == QpStatus::kSuccess &&
                       backwardStep(k);
+        }
+        backward_end = Clock::now();
+        if (!factoring) {
+          forward_progress_.store(-1, std::memory_order_release);  // nothing to recover
+        } else {
+          qp_.beginForwardPass(lq_, &solution_);
+          for (int k = 0; k < n_; ++k) {
+            qp_.forwardStage(k, &solution_);
+            forward_progress_.store(k + 1, std::memory_order_release);
+          }
+          forward = qp_.endForwardPass(&solution_);
+          for (int k = n_ - 1; k >= 0 && recoverUnit(k); --k) {
+          }
         }
       }
       lq_seconds_[t] = lq_seconds;
       projection_seconds_[t] = projection_seconds;
     });
+    const auto end = Clock::now();
+    stats->factorization_ms = milliseconds(t0, backward_end);
+    stats->riccati_ms = milliseconds(backward_end, end);
     stats->lq_approximation_ms = 0.0;
     stats->projection_ms = 0.0;
     for (int t = 0; t < threads; ++t) {
@@ -410,14 +452,34 @@ class SqpSolver {
     *merit_out = merit(evaluation_, x_[0]);
     if (!std::isfinite(merit_out->cost) || !std::isfinite(merit_out->violation)) return false;
     *qp = backward;
-    for (int k = 0; k < n_ && *qp != QpStatus::kInvalidDimensions; ++k) {
+    if (backward == QpStatus::kInvalidDimensions) return true;
+    for (int k = 0; k < n_; ++k) {
       const QpStatus sk = projection_status_[static_cast<std::size_t>(k)];
       if (sk != QpStatus::kSuccess) {
         *qp = qp_.reportProjectionFailure(sk, k);
-        break;
+        return true;
+      }
+    }
+    if (backward != QpStatus::kSuccess) return true;
+    *qp = forward;
+    if (!hasSolution(forward)) return true;
+    for (int k = 0; k < n_; ++k) {
+      const QpStatus sk = recovery_status_[static_cast<std::size_t>(k)];
+      if (sk != QpStatus::kSuccess) {
+        *qp = qp_.reportRecoveryFailure(sk, k);
+        return true;
       }
     }
     return true;
+  }
+
+  // Spin-wait step for a flag another thread of the pool sets within microseconds.
+  static void waitHint(int spins) {
+    if (spins < 4096) {
+      ThreadPool::pause();
+    } else {
+      std::this_thread::yield();  // the other thread may have lost its core
+    }
   }
 
   // Back-substitution (inputs, gains, multipliers), parallel over stages: the costates first,
@@ -569,8 +631,15 @@ class SqpSolver {
   std::vector<ProjectionScratch> projection_scratch_;  // one per thread
   std::vector<RiccatiSolver::RecoveryScratch> recovery_scratch_;  // one per thread
   std::vector<QpStatus> projection_status_;  // per stage, of the last projection / recover()
-  std::vector<std::atomic<int>> ready_;      // per stage: projected (approximateAndFactor)
-  std::vector<double> lq_seconds_, projection_seconds_;  // per thread (approximateAndFactor)
+  // approximateAndSolveQp(): per stage, projected (ready_), back-substitution unit taken
+  // (claimed_) and its status; the forward pass's progress (-1: no QP solution) and the next
+  // unit for the lower-stage threads; per-thread phase times.
+  std::vector<std::atomic<int>> ready_;
+  std::vector<std::atomic<int>> claimed_;
+  std::vector<QpStatus> recovery_status_;
+  std::atomic<int> forward_progress_{0};
+  std::atomic<int> next_low_unit_{0};
+  std::vector<double> lq_seconds_, projection_seconds_;
   std::vector<std::unique_ptr<ShootingWorkspace>> workspaces_;
 
   std::vector<Eigen::VectorXd> x_, u_;              // current iterate
