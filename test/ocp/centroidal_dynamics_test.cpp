@@ -118,6 +118,11 @@ TEST_P(CentroidalDynamicsKinds, FootJacobiansMatchCentralDifferences) {
           [&](const Eigen::VectorXd& x) -> Eigen::VectorXd { return probe.footPosition(x, leg); },
           s);
       ASSERT_LT(relativeError(dp_ds, dp_ds_fd), 1e-6) << "leg " << leg;
+      // The (s, u) overloads read the kinematics cached by linearize(): the same values.
+      Matrix3xState dp_ds_cached;
+      dyn.footPositionJacobian(s, u, leg, dp_ds_cached);
+      EXPECT_LT((dp_ds_cached - dp_ds).cwiseAbs().maxCoeff(), 1e-14) << "leg " << leg;
+      EXPECT_LT((dyn.footPosition(s, u, leg) - probe.footPosition(s, leg)).norm(), 1e-14);
 
       Eigen::Vector3d v_WF;
       Matrix3xState dv_ds;

@@ -282,6 +282,29 @@ class CentroidalDynamics {
     dp_ds.block<3, 3>(0, state_index::jointPositions(leg)) = R * d.J_BF;
   }
 
+  /// footPosition(s, leg) and footPositionJacobian(s, leg) through the (s, u) cache: no leg
+  /// kinematics of their own when (s, u) is the last point evaluated (e.g. right after
+  /// footVelocity() or linearize() there), which is how the swing constraints use them.
+  Eigen::Vector3d footPosition(const Eigen::Ref<const Eigen::VectorXd>& s,
+                               const Eigen::Ref<const Eigen::VectorXd>& u, int leg) {
+    checkLeg(leg);
+    update(s, u, kValue);
+    return s_.segment<3>(state_index::kBasePosition) + R_WB_ * legs_[leg].p_BF;
+  }
+  void footPositionJacobian(const Eigen::Ref<const Eigen::VectorXd>& s,
+                            const Eigen::Ref<const Eigen::VectorXd>& u, int leg,
+                            Eigen::Ref<Eigen::MatrixXd> dp_ds) {
+    checkLeg(leg);
+    checkShape("dp_ds", dp_ds.rows(), dp_ds.cols(), 3, kStateDim);
+    update(s, u, kValue);
+    const LegChainData& d = legs_[leg];
+    dp_ds.setZero();
+    dp_ds.block<3, 3>(0, state_index::kBasePosition).setIdentity();
+    dp_ds.block<3, 3>(0, state_index::kBaseOrientation) =
+        rotatedVectorJacobianZyx(R_WB_ * d.p_BF, E_W_);
+    dp_ds.block<3, 3>(0, state_index::jointPositions(leg)) = R_WB_ * d.J_BF;
+  }
+
   /// Foot velocity v_WF of @p leg (3, m/s, world) = J_WF(q) [v_WB; ω_WB; v_j] with the base
   /// twist of baseTwist(s, u): v_WB + R_WB (ω_B × p_BF + J_BF v_leg).
   Eigen::Vector3d footVelocity(const Eigen::Ref<const Eigen::VectorXd>& s,

@@ -68,7 +68,7 @@ class FootConstraints {
         h->segment<3>(row) = u.segment<3>(input_index::contactForce(leg));
         (*h)(row + 3) = v.z() - ref.z_velocity(leg);
         if (position_gain != 0.0) {
-          const double z = dynamics.footPosition(s, leg).z();
+          const double z = dynamics.footPosition(s, u, leg).z();  // cached kinematics
           (*h)(row + 3) -= position_gain * (ref.z_position(leg) - z);
         }
         row += 4;
@@ -104,11 +104,11 @@ class FootConstraints {
         C.row(row + 3) = dv_ds->row(2);
         D.row(row + 3) = dv_du->row(2);
         if (position_gain != 0.0) {
-          // −k_p (z^REF − z_WF(s)): + k_p z_WF in the residual, + k_p ∂z_WF/∂s in C. The
-          // position accessors use the dynamics' scratch, so its (s, u) cache stays valid.
-          const double z = dynamics.footPosition(s, leg).z();
+          // −k_p (z^REF − z_WF(s)): + k_p z_WF in the residual, + k_p ∂z_WF/∂s in C, from the
+          // kinematics cached at (s, u) by the foot velocity above.
+          const double z = dynamics.footPosition(s, u, leg).z();
           e(row + 3) -= position_gain * (ref.z_position(leg) - z);
-          dynamics.footPositionJacobian(s, leg, *dp_ds);
+          dynamics.footPositionJacobian(s, u, leg, *dp_ds);
           C.row(row + 3) += position_gain * dp_ds->row(2);
         }
         row += 4;

@@ -83,8 +83,6 @@ class LocomotionWorkspace : public ShootingWorkspace {
   CentroidalRk4 rk4;                       ///< this thread's integrator
   StateVector s, s_next, s_pred;
   InputVector u;
-  StateMatrix A;
-  StateInputMatrix B;
   FootConstraints::Residual h;
   Eigen::Vector3d v;
   Matrix3xState dv_ds;
@@ -222,7 +220,9 @@ class LocomotionProblem : public ShootingProblem {
   bool approximateStage(int k, const Eigen::VectorXd& x_k, const Eigen::VectorXd& u_k,
                         const Eigen::VectorXd& x_next, ShootingWorkspace& workspace,
                         LqStage* stage, StageEvaluation* value) const override {
-    if (x_k.size() != kStateDim || u_k.size() != kInputDim || x_next.size() != kStateDim) {
+    if (x_k.size() != kStateDim || u_k.size() != kInputDim || x_next.size() != kStateDim ||
+        stage->A.rows() != kStateDim || stage->A.cols() != kStateDim ||
+        stage->B.rows() != kStateDim || stage->B.cols() != kInputDim) {
       return false;
     }
     auto& ws = static_cast<LocomotionWorkspace&>(workspace);
@@ -240,9 +240,10 @@ class LocomotionProblem : public ShootingProblem {
                                settings_.swing.position_error_gain, stage->C(), stage->D(),
                                stage->e(), &ws.v, &ws.dv_ds, &ws.dv_du, &ws.dp_ds);
     CentroidalRk4Adapter adapter{&ws.dynamics};
-    ws.rk4.stepWithSensitivities(adapter, ws.s, ws.u, dt, &ws.s_pred, &ws.A, &ws.B);
-    stage->A = ws.A;
-    stage->B = ws.B;
+    // Straight into the stage's storage (24 x 24 each, sized by the LqProblem).
+    Eigen::Map<StateMatrix> A(stage->A.data());
+    Eigen::Map<StateInputMatrix> B(stage->B.data());
+    ws.rk4.stepWithSensitivities(adapter, ws.s, ws.u, dt, &ws.s_pred, &A, &B);
     stage->b = ws.s_pred - x_next;
 
     stage->Q.setZero();
@@ -282,15 +283,16 @@ class LocomotionProblem : public ShootingProblem {
     if (!ws.s.allFinite() || !ws.u.allFinite() || !ws.s_next.allFinite()) return false;
     const double dt = grid_.duration(k);
     const ContactFlags contacts = contacts_[k];
+    // Foot constraints first: RK4's first stage then reuses the dynamics evaluated at (s, u).
+    const int nc = FootConstraints::evaluate(ws.dynamics, ws.s, ws.u, contacts, swing_ref_[k],
+                                             settings_.swing.position_error_gain, &ws.h);
+    value->equality_sq = ws.h.head(nc).squaredNorm();
     CentroidalRk4Adapter adapter{&ws.dynamics};
     ws.rk4.step(adapter, ws.s, ws.u, dt, &ws.s_pred);
     value->dynamics_defect_sq = (ws.s_pred - ws.s_next).squaredNorm();
     value->cost = dt * (cost_.value(ws.s, s_ref_[k], ws.u, u_ref_[k]) +
                         soft_.stateValue(ws.s, s_ref_[k]) +
                         soft_.inputValue(ws.u, u_ref_[k], contacts));
-    const int nc = FootConstraints::evaluate(ws.dynamics, ws.s, ws.u, contacts, swing_ref_[k],
-                                             settings_.swing.position_error_gain, &ws.h);
-    value->equality_sq = ws.h.head(nc).squaredNorm();
     return std::isfinite(value->cost) && std::isfinite(value->dynamics_defect_sq) &&
            std::isfinite(value->equality_sq);
   }

@@ -236,9 +236,9 @@ class ConstraintProjection {
       const int z0 = ps.khat_zero_rows;
       if (z0 < ns) Kg.noalias() -= Xt.rightCols(ns - z0) * Khat.middleRows(z0, ns - z0);
       if (ns > 0) kg.noalias() -= Xt * khat.head(ns);
-      const auto RGt = R.bottomRightCorner(ng, ng).transpose().triangularView<Eigen::Lower>();
-      RGt.solveInPlace(Kg);
-      RGt.solveInPlace(kg);
+      const double* RG = &ps.Rtri(ns, ns);
+      kernels::solveLeftUpperTransposed(ng, nx, RG, ld(ps.Rtri), &ps.Khat(ns, 0), ld(ps.Khat));
+      kernels::solveLeftUpperTransposed(ng, 1, RG, ld(ps.Rtri), &ps.khat(ns), ng);
     }
 
     // Rotated input data in the order w = [S | G1 | G2 | O]: gathers by col_perm plus products
@@ -374,7 +374,13 @@ class ConstraintProjection {
       // x's rows are free scratch here: the scatter below overwrites all of them.
       auto wg = w.middleRows(ps.ns, ps.nG);
       auto tmp = x.topRows(ps.nG);
-      tmp.noalias() = ps.QG.topLeftCorner(ps.nG, ps.nG) * wg;
+      if (W::ColsAtCompileTime == 1) {
+        tmp.noalias() = ps.QG.topLeftCorner(ps.nG, ps.nG) * wg;
+      } else {  // gains (nu x nx): the register-blocked product, not Eigen's packed one
+        kernels::gemmNN<kernels::Part::kFull, kernels::Op::kAssign>(
+            ps.nG, static_cast<int>(w.cols()), ps.nG, ps.QG.data(), kernels::ld(ps.QG),
+            wg.derived().data(), kernels::ld(wg), tmp.derived().data(), kernels::ld(tmp));
+      }
       wg = tmp;
     }
     for (int a = 0; a < ps.num_runs; ++a) {

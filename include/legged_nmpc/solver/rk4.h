@@ -66,10 +66,14 @@ class Rk4Integrator {
     *s_next = s + (dt / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
   }
 
-  /// s+ and its exact sensitivities A = ds+/ds (NX x NX), B = ds+/du (NX x NU).
-  template <typename Dynamics>
+  /// s+ and its exact sensitivities A = ds+/ds (NX x NX), B = ds+/du (NX x NU): StateMatrix and
+  /// StateInputMatrix, or Eigen::Map of such storage (e.g. of a caller's MatrixXd).
+  template <typename Dynamics, typename AMatrix, typename BMatrix>
   void stepWithSensitivities(Dynamics& dynamics, const StateVector& s, const InputVector& u,
-                             double dt, StateVector* s_next, StateMatrix* A, StateInputMatrix* B) {
+                             double dt, StateVector* s_next, AMatrix* A, BMatrix* B) {
+    static_assert(AMatrix::RowsAtCompileTime == NX && AMatrix::ColsAtCompileTime == NX &&
+                      BMatrix::RowsAtCompileTime == NX && BMatrix::ColsAtCompileTime == NU,
+                  "A must be NX x NX and B NX x NU, of fixed size");
     const double h2 = 0.5 * dt;
     // Stage 1.
     dynamics.linearize(s, u, &k1_, &F_, &G_);
