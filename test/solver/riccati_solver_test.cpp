@@ -82,6 +82,15 @@ TEST(RiccatiSolver, MatchesSparseReferenceOnTrotProblemWith14Rows) {
 // with a random contact combination per stage, as over a gait tour; on some stages the force
 // rows get a non-zero C and a non-unit pivot and the velocity rows touch forces too, so every
 // branch of the structure detection is exercised against the reference.
+// The locomotion costs have no state-input terms: a zero S skips its gather and rotation in the
+// projection and its product in the recovery (ProjectedStage::s_zero). Every other stage keeps
+// its S, so both paths meet in one recursion.
+TEST(RiccatiSolver, MatchesSparseReferenceWithZeroCrossTerms) {
+  LqProblem problem = makeTrotShapedLqProblem(4);
+  for (int k = 0; k < problem.horizon(); k += 2) problem.stage(k).S.setZero();
+  expectMatchesReference(problem, {0, 1, 20, 45, 66});
+}
+
 TEST(RiccatiSolver, MatchesSparseReferenceOnLeggedPatterns) {
   std::mt19937 rng(8);
   for (int trial = 0; trial < 2; ++trial) {

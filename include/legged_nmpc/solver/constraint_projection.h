@@ -96,6 +96,7 @@ struct ProjectedStage {
   int ns = 0;   ///< Selection rows (= selected inputs S).
   int nG = 0;   ///< Support columns G of the general rows (ng = nc - ns rows).
   int khat_zero_rows = 0;  ///< Leading rows of Khat that are exactly zero (<= ns).
+  bool s_zero = false;     ///< The stage's S is exactly zero (no state-input cost terms).
   double c = 0.0;  ///< Constant cost term c~ of the projection.
 
   Eigen::VectorXi col_perm;     ///< nu: rotated-order position i -> original input [S | G | O].
@@ -243,17 +244,21 @@ class ConstraintProjection {
 
     // Rotated input data in the order w = [S | G1 | G2 | O]: gathers by col_perm plus products
     // with the nG x nG block QG. [Rhat Shat] = Qu^T [R Qu, S], Bhat = B Qu, rhat = Qu^T r.
+    // A zero S (the locomotion costs have no state-input terms) is not gathered or rotated:
+    // only the first `width` columns of [R Qu, S] are formed.
+    ps.s_zero = isZero(stage.S);
+    const int width = ps.s_zero ? nu : nu + nx;
     for (int a = 0; a < ps.num_runs; ++a) {
       const int da = ps.run_dst(a), sa = ps.run_src(a), la = ps.run_dst(a + 1) - da;
       Bhat.middleCols(da, la) = stage.B.middleCols(sa, la);
-      RQ_S.block(da, nu, la, nx) = stage.S.middleRows(sa, la);
+      if (!ps.s_zero) RQ_S.block(da, nu, la, nx) = stage.S.middleRows(sa, la);
       rhat.segment(da, la) = stage.r.segment(sa, la);
       for (int b = 0; b < ps.num_runs; ++b) {
         const int db = ps.run_dst(b), sb = ps.run_src(b), lb = ps.run_dst(b + 1) - db;
         RQ_S.block(da, db, la, lb) = stage.R.block(sa, sb, la, lb);
       }
     }
-    if (nG == 0) Rhat_Shat = RQ_S;
+    if (nG == 0) Rhat_Shat.leftCols(width) = RQ_S.leftCols(width);
     if (nG > 0) {
       const auto QG = ps.QG.topLeftCorner(nG, nG);
       const int ldq = ld(ps.QG), ldrq = ld(sc.RQ_S), ldrs = ld(sc.Rhat_Shat);
@@ -266,12 +271,13 @@ class ConstraintProjection {
       kernels::gemmNN<Part::kFull, Op::kAssign>(ps.nx_next, nG, nG, &Bhat(0, ns), ld(sc.Bhat),
                                                 QG.data(), ldq, tmp_b.data(), ld(ps.BA));
       Bhat.middleCols(ns, nG) = tmp_b;
-      Rhat_Shat.topRows(ns) = RQ_S.topRows(ns);
+      Rhat_Shat.topLeftCorner(ns, width) = RQ_S.topLeftCorner(ns, width);
       auto QGt = sc.QGt.topLeftCorner(nG, nG);
       QGt = QG.transpose();
-      kernels::gemmNN<Part::kFull, Op::kAssign>(nG, nu + nx, nG, QGt.data(), ld(sc.QGt),
+      kernels::gemmNN<Part::kFull, Op::kAssign>(nG, width, nG, QGt.data(), ld(sc.QGt),
                                                 &RQ_S(ns, 0), ldrq, &Rhat_Shat(ns, 0), ldrs);
-      Rhat_Shat.bottomRows(nu - ns - nG) = RQ_S.bottomRows(nu - ns - nG);
+      Rhat_Shat.bottomLeftCorner(nu - ns - nG, width) =
+          RQ_S.bottomLeftCorner(nu - ns - nG, width);
       rotateTransposeInPlace(ps, rhat);
     }
     const auto Rhat11 = Rhat_Shat.topLeftCorner(nc, nc);
@@ -301,7 +307,11 @@ class ConstraintProjection {
     // Cost. H = [R~ S~; S~^T Q~] (lower), h = [r~; q~].
     ps.H.topLeftCorner(m, m).triangularView<Eigen::Lower>() = Rhat22;
     auto St_T = ps.H.block(m, 0, nx, m);  // S~^T = Shat2^T + Kz^T Rhat21_z^T
-    St_T = Shat2.transpose();
+    if (ps.s_zero) {
+      St_T.setZero();
+    } else {
+      St_T = Shat2.transpose();
+    }
     kernels::gemmNT<Part::kFull, Op::kAdd>(nx, m, nz, KzT.data(), ldkt, &Rhat_Shat(nc, z0), ldrs,
                                            St_T.data(), ldh);
     // Q~ = Q + Kz^T Mz + Mz^T Kz with Mz = Shat1_z + 1/2 Rhat11_zz Kz: one full nx x nx product
@@ -309,7 +319,11 @@ class ConstraintProjection {
     auto Mz = sc.M.topLeftCorner(nz, nx);
     kernels::gemmNN<Part::kFull, Op::kAssign>(nz, nx, nz, &Rhat_Shat(z0, z0), ldrs,
                                               &ps.Khat(z0, 0), ldk, Mz.data(), ld(sc.M));
-    Mz = Shat1.bottomRows(nz) + 0.5 * Mz;
+    if (ps.s_zero) {
+      Mz *= 0.5;
+    } else {
+      Mz = Shat1.bottomRows(nz) + 0.5 * Mz;
+    }
     auto Qt = ps.H.block(m, m, nx, nx);
     auto N = sc.N.topLeftCorner(nx, nx);
     if (nz > 0) {
@@ -329,7 +343,7 @@ class ConstraintProjection {
     auto qt = ps.h.segment(m, nx);
     qt = stage.q;
     qt.noalias() += KzT * Rk_r.tail(nz);
-    qt.noalias() += Shat1.transpose() * khat;
+    if (!ps.s_zero) qt.noalias() += Shat1.transpose() * khat;
     // c~ = 1/2 khat^T Rhat11 khat + rhat1^T khat = 1/2 khat^T (Rk_r + rhat1).
     ps.c = 0.5 * (khat.dot(Rk_r) + c_lin);
     return QpStatus::kSuccess;
@@ -583,6 +597,15 @@ class ConstraintProjection {
     dot *= tau;
     y[0] -= dot;
     for (int i = 1; i < len; ++i) y[i] -= dot * v[i];
+  }
+
+  // True if every entry of @p m is exactly 0 (a NaN is not: it fails the comparison).
+  static bool isZero(const Eigen::MatrixXd& m) {
+    const double* p = m.data();
+    const Eigen::Index n = m.size();
+    bool zero = true;
+    for (Eigen::Index i = 0; i < n; ++i) zero = zero && p[i] == 0.0;  // no early exit: vectorizes
+    return zero;
   }
 
   static int maxOf(const std::vector<int>& v) {

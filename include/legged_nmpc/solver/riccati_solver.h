@@ -284,7 +284,7 @@ class RiccatiSolver {
       auto g = ws.vec.head(nu);
       g = stage.r;
       g.noalias() += stage.R * sol.du[k];
-      g.noalias() += stage.S * sol.dx[k];
+      if (!ps.s_zero) g.noalias() += stage.S * sol.dx[k];
       g.noalias() += stage.B.transpose() * sol.lambda[k + 1];
       auto nu_p = ws.nu_p.head(nc);
       auto scratch = ws.ux.head(nu);
