@@ -159,22 +159,5 @@ TEST(SmallKernels, SolveRightLowerInvertsTheProduct) {
   }
 }
 
-TEST(SmallKernels, SolveLeftUpperTransposedInvertsTheProduct) {
-  std::mt19937 rng(12);
-  for (int n : {1, 2, 5, 8, 13}) {
-    Eigen::MatrixXd R = randomMatrix(n, n, rng);
-    R.triangularView<Eigen::StrictlyLower>().setZero();
-    R.diagonal().array() = R.diagonal().array().abs() + 1.0;
-    for (int cols : {1, 7, 24}) {
-      const Eigen::MatrixXd X = randomMatrix(n, cols, rng);
-      Eigen::MatrixXd B = Eigen::MatrixXd::Zero(n + 2, cols);  // leading dimension n + 2
-      B.topRows(n) = R.transpose() * X;
-      kernels::solveLeftUpperTransposed(n, cols, R.data(), n, B.data(), n + 2);
-      EXPECT_LT((B.topRows(n) - X).cwiseAbs().maxCoeff(), 1e-12) << "n " << n << " cols " << cols;
-      EXPECT_EQ(B.bottomRows(2).norm(), 0.0);  // rows past n untouched
-    }
-  }
-}
-
 }  // namespace
 }  // namespace legged_nmpc

@@ -237,9 +237,9 @@ class ConstraintProjection {
       const int z0 = ps.khat_zero_rows;
       if (z0 < ns) Kg.noalias() -= Xt.rightCols(ns - z0) * Khat.middleRows(z0, ns - z0);
       if (ns > 0) kg.noalias() -= Xt * khat.head(ns);
-      const double* RG = &ps.Rtri(ns, ns);
-      kernels::solveLeftUpperTransposed(ng, nx, RG, ld(ps.Rtri), &ps.Khat(ns, 0), ld(ps.Khat));
-      kernels::solveLeftUpperTransposed(ng, 1, RG, ld(ps.Rtri), &ps.khat(ns), ng);
+      const auto RGt = R.bottomRightCorner(ng, ng).transpose().triangularView<Eigen::Lower>();
+      RGt.solveInPlace(Kg);
+      RGt.solveInPlace(kg);
     }
 
     // Rotated input data in the order w = [S | G1 | G2 | O]: gathers by col_perm plus products
@@ -603,9 +603,9 @@ class ConstraintProjection {
   static bool isZero(const Eigen::MatrixXd& m) {
     const double* p = m.data();
     const Eigen::Index n = m.size();
-    bool zero = true;
-    for (Eigen::Index i = 0; i < n; ++i) zero = zero && p[i] == 0.0;  // no early exit: vectorizes
-    return zero;
+    int nonzero = 0;
+    for (Eigen::Index i = 0; i < n; ++i) nonzero |= p[i] != 0.0;  // no early exit: vectorizes
+    return nonzero == 0;
   }
 
   static int maxOf(const std::vector<int>& v) {

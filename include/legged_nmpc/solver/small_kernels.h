@@ -11,7 +11,7 @@
 ///   over are the tail of a 4-row tile that ends at the last row (its first rows recomputed, not
 ///   stored), so no padding is needed and nothing outside the matrices is read or written.
 /// - choleskyPanel: the first m columns of a Cholesky factor (L and A_21 L^-T in one pass).
-/// - solveRightLower: X L^-1; solveLeftUpperTransposed: R^-T X.
+/// - solveRightLower: X L^-1.
 ///
 /// Written with GCC/Clang vector extensions (4 doubles): AVX2+FMA code under -march=native,
 /// pairs of SSE2 operations otherwise, scalar loops on other compilers; no intrinsics, no
@@ -262,23 +262,6 @@ inline void solveRightLower(int rows, int m, const double* l, int ldl, double* x
     }
     const double inv = 1.0 / l[j + j * ldl];
     for (int i = 0; i < rows; ++i) xj[i] *= inv;
-  }
-}
-
-/// X := R^-T X for upper triangular R (n x n, ldr) and X (n x cols, ldx), column-major: forward
-/// substitution per column, x_i = (x_i - sum_{j<i} R(j, i) x_j) / R(i, i), with R's column i
-/// contiguous. For the few-row systems of the projection (n ~ 8) where Eigen's blocked
-/// triangular solver spends more on set-up than on flops.
-inline void solveLeftUpperTransposed(int n, int cols, const double* r, int ldr, double* x,
-                                     int ldx) {
-  for (int c = 0; c < cols; ++c) {
-    double* xc = x + c * ldx;
-    for (int i = 0; i < n; ++i) {
-      const double* ri = r + i * ldr;
-      double acc = xc[i];
-      for (int j = 0; j < i; ++j) acc -= ri[j] * xc[j];
-      xc[i] = acc / ri[i];
-    }
   }
 }
 
