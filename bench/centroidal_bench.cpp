@@ -53,11 +53,17 @@ const CentroidalFixture& fixture() {
   return fx;
 }
 
+/// One CentroidalDynamics per model kind, shared by the benchmarks (each runs on its own).
+CentroidalDynamics& dynamics(CentroidalModelKind kind) {
+  const CentroidalFixture& fx = fixture();
+  static CentroidalDynamics full(fx.model, fx.legs, CentroidalModelKind::kFullCentroidal);
+  static CentroidalDynamics srbd(fx.model, fx.legs, CentroidalModelKind::kSingleRigidBody);
+  return kind == CentroidalModelKind::kFullCentroidal ? full : srbd;
+}
+
 void benchFlowMap(benchmark::State& state, CentroidalModelKind kind) {
   const CentroidalFixture& fx = fixture();
-  static CentroidalDynamics dyn_full(fx.model, fx.legs, CentroidalModelKind::kFullCentroidal);
-  static CentroidalDynamics dyn_srbd(fx.model, fx.legs, CentroidalModelKind::kSingleRigidBody);
-  CentroidalDynamics& dyn = kind == CentroidalModelKind::kFullCentroidal ? dyn_full : dyn_srbd;
+  CentroidalDynamics& dyn = dynamics(kind);
   static std::size_t i = 0;
   for (auto _ : state) {
     i = (i + 1) % fx.states.size();
@@ -67,9 +73,7 @@ void benchFlowMap(benchmark::State& state, CentroidalModelKind kind) {
 
 void benchJacobians(benchmark::State& state, CentroidalModelKind kind) {
   const CentroidalFixture& fx = fixture();
-  static CentroidalDynamics dyn_full(fx.model, fx.legs, CentroidalModelKind::kFullCentroidal);
-  static CentroidalDynamics dyn_srbd(fx.model, fx.legs, CentroidalModelKind::kSingleRigidBody);
-  CentroidalDynamics& dyn = kind == CentroidalModelKind::kFullCentroidal ? dyn_full : dyn_srbd;
+  CentroidalDynamics& dyn = dynamics(kind);
   static StateVector f;
   static StateMatrix dfds;
   static StateInputMatrix dfdu;
@@ -86,9 +90,7 @@ void benchJacobians(benchmark::State& state, CentroidalModelKind kind) {
 /// equality constraints need at a node, at the same point (so the feet reuse the cache).
 void benchJacobiansWithFeet(benchmark::State& state, CentroidalModelKind kind) {
   const CentroidalFixture& fx = fixture();
-  static CentroidalDynamics dyn_full(fx.model, fx.legs, CentroidalModelKind::kFullCentroidal);
-  static CentroidalDynamics dyn_srbd(fx.model, fx.legs, CentroidalModelKind::kSingleRigidBody);
-  CentroidalDynamics& dyn = kind == CentroidalModelKind::kFullCentroidal ? dyn_full : dyn_srbd;
+  CentroidalDynamics& dyn = dynamics(kind);
   static StateVector f;
   static StateMatrix dfds;
   static StateInputMatrix dfdu;
@@ -134,9 +136,7 @@ void benchAutoDiffReference(benchmark::State& state, CentroidalModelKind kind) {
 /// the chain-rule products of rk4.h, i.e. the dynamics part of one node of the LQ approximation.
 void benchRk4Sensitivities(benchmark::State& state, CentroidalModelKind kind) {
   const CentroidalFixture& fx = fixture();
-  static CentroidalDynamics dyn_full(fx.model, fx.legs, CentroidalModelKind::kFullCentroidal);
-  static CentroidalDynamics dyn_srbd(fx.model, fx.legs, CentroidalModelKind::kSingleRigidBody);
-  CentroidalDynamics& dyn = kind == CentroidalModelKind::kFullCentroidal ? dyn_full : dyn_srbd;
+  CentroidalDynamics& dyn = dynamics(kind);
   CentroidalRk4Adapter adapter{&dyn};
   static CentroidalRk4 rk4;
   static StateVector s_next;
