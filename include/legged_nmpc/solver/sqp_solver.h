@@ -294,10 +294,9 @@ class SqpSolver {
 
   // Time of a backward step / time of the LQ approximation + projection of a stage, used to
   // split the stages in approximateAndSolveQp(). Measured per stage on the SRBD trot problem:
-  // 4.2 / (10.5 + 7.0) us = 0.24, but 0.3 is faster (SRBD, 2 threads, 4 interleaved runs:
-  // 1.12 ms vs 1.19 ms at 0.23 and 1.23 ms at 0.15): the lower-stage thread should finish
-  // last, because the last thread is released by a spin, the caller after a wait that may
-  // block (thread_pool.h).
+  // 4.2 / (10.5 + 7.0) us = 0.24, but with both threads busy a stage costs ~15 % more (shared
+  // memory bandwidth) and the split is best found by timing: SRBD, 2 threads, three interleaved
+  // runs of each value: 0.12: 1.13 ms, 0.2: 1.10, 0.3: 1.06, 0.4: 1.16, 0.5: 1.22.
   static constexpr double kBackwardToStageRatio = 0.3;
 
   // One SQP iteration's LQ approximation and QP solution in one pipelined parallel section.
