@@ -2,10 +2,11 @@
 /// One SQP iteration of the trot problem (the real-time-iteration case): ANYmal C, trot at
 /// 0.5 m/s forward from standing, N = 67 intervals with RK4, the standing-gait guess,
 /// max_iterations = 1. Single-rigid-body (Srbd) and full centroidal (Full) dynamics, 1 and 2
-/// threads (the benchmark argument). Besides the per-call time, the per-phase wall times of
-/// SqpIterationStats are reported as counters (ms): lq = LQ approximation (parallel), proj =
-/// equality projection, riccati = Riccati passes + back-substitution, ls = line search
-/// (parallel), plus the line-search trials.
+/// threads (the benchmark argument). Besides the per-call time, the per-phase times of
+/// SqpIterationStats are reported as counters (ms): fact = wall time of the pipelined LQ
+/// approximation + projection + backward pass, within it lq and proj (time summed over threads)
+/// and backward (one thread); riccati = forward pass + back-substitution (wall); ls = line
+/// search (wall), plus the line-search trials.
 
 #include <benchmark/benchmark.h>
 

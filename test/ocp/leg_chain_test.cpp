@@ -169,8 +169,6 @@ TEST(LegChain, DerivativesMatchFiniteDifferencesOnRandomSkewChains) {
   }
 }
 
-// Momentum of the joint motion against the definition Σ_k (I_k ω_k + m_k p_k × ṗ_k), with the
-// link velocities from finite differences of the link poses along q + t v.
 // Joints about ±e_x, ±e_y, ±e_z take the column-rotation path of legChainKinematics (the skew
 // chains above take the general one): against the plain composition
 // R_BL[i] = R_BL[i-1] R_PJ[i] Rot(axis_i, q_i) with Eigen's AngleAxis, and finite differences.
@@ -200,6 +198,8 @@ TEST(LegChain, CoordinateAxisJointsMatchThePlainComposition) {
   }
 }
 
+// Momentum of the joint motion against the definition Σ_k (I_k ω_k + m_k p_k × ṗ_k), with the
+// link velocities from finite differences of the link poses along q + t v.
 TEST(LegChain, MomentumMatrixIsMomentumOfTheJointMotion) {
   std::mt19937 rng(904);
   for (int trial = 0; trial < 20; ++trial) {

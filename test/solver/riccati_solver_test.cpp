@@ -78,10 +78,6 @@ TEST(RiccatiSolver, MatchesSparseReferenceOnTrotProblemWith14Rows) {
   expectMatchesReference(makeTrotShapedLqProblem(3), {0, 20, 45, 66});
 }
 
-// The legged equality pattern (unit "force = 0" rows, velocity rows on the joint velocities)
-// with a random contact combination per stage, as over a gait tour; on some stages the force
-// rows get a non-zero C and a non-unit pivot and the velocity rows touch forces too, so every
-// branch of the structure detection is exercised against the reference.
 // The locomotion costs have no state-input terms: a zero S skips its gather and rotation in the
 // projection and its product in the recovery (ProjectedStage::s_zero). Every other stage keeps
 // its S, so both paths meet in one recursion.
@@ -91,6 +87,10 @@ TEST(RiccatiSolver, MatchesSparseReferenceWithZeroCrossTerms) {
   expectMatchesReference(problem, {0, 1, 20, 45, 66});
 }
 
+// The legged equality pattern (unit "force = 0" rows, velocity rows on the joint velocities)
+// with a random contact combination per stage, as over a gait tour; on some stages the force
+// rows get a non-zero C and a non-unit pivot and the velocity rows touch forces too, so every
+// branch of the structure detection is exercised against the reference.
 TEST(RiccatiSolver, MatchesSparseReferenceOnLeggedPatterns) {
   std::mt19937 rng(8);
   for (int trial = 0; trial < 2; ++trial) {

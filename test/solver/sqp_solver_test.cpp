@@ -449,7 +449,7 @@ class FailingProblem : public LinearProblem {
 
 // With 1-3 threads, for a stage a lower-stage thread approximates (3) and one the backward
 // thread does itself (the last stage), while the other stages are approximated, projected and
-// factored around it (approximateAndFactor).
+// factored around it (approximateAndSolveQp).
 TEST(SqpSolverInputs, FailingApproximationIsANumericalFailureWithTheLastIterate) {
   const LqProblem truth = makeTruth(11);
   const Trajectory xg = randomTrajectory(kLqHorizon + 1, kLqNx, 5);
@@ -510,7 +510,7 @@ TEST(SqpSolverInputs, RejectedStepsAreALineSearchFailure) {
   EXPECT_GT(r.K[0].norm(), 0.0);
 }
 
-// Also with the projection pipelined over 2 and 3 threads (approximateAndFactor), for a failing
+// Also with the projection pipelined over 2 and 3 threads (approximateAndSolveQp), for a failing
 // stage the lower-stage threads handle (2) and one the backward thread projects itself (the
 // last stage with two rows).
 TEST(SqpSolverInputs, RankDeficientEqualitiesAreAQpFailure) {

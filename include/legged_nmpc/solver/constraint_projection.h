@@ -189,6 +189,7 @@ class ConstraintProjection {
     ps.m = m;
     if (nc == 0) {
       ps.ns = ps.nG = 0;
+      ps.s_zero = false;  // not used without equalities: S is copied as it is
       ps.c = 0.0;
       ps.BA.leftCols(nu) = stage.B;
       ps.BA.middleCols(nu, nx) = stage.A;

@@ -207,9 +207,9 @@ class RiccatiSolver {
 
   /// Phase 3 (after riccatiRecursion): inputs, gains and feedforward in the original input
   /// space, costates and equality multipliers. Split for callers that recover in their own
-  /// parallel loop: recoverCostate(k) for every k = 0..N, then recoverStage(k, scratch) for
-  /// every stage (each phase concurrently over distinct k, one RecoveryScratch per thread from
-  /// makeRecoveryScratch()).
+  /// parallel loop: recoverStage(k, scratch) after recoverCostate(k + 1) (and, for k = 0,
+  /// recoverCostate(0)), concurrently over distinct k with one RecoveryScratch per thread from
+  /// makeRecoveryScratch(); e.g. all costates first, then all stages.
   QpStatus recoverSolution(const LqProblem& problem, LqSolution* solution) {
     const int n_stages = dims_.horizon();
     for (int k = 0; k <= n_stages; ++k) recoverCostate(k, solution);
@@ -244,7 +244,8 @@ class RiccatiSolver {
   }
 
   /// Input, gains (if enabled) and equality multipliers of stage @p k (needs the costate of
-  /// k + 1); kNumericalFailure if any of them is not finite. Allocation-free.
+  /// k + 1); kNumericalFailure if any of them, or the costate k + 1 (and 0, for k = 0), is not
+  /// finite. Reads no other costate. Allocation-free.
   QpStatus recoverStage(const LqProblem& problem, int k, LqSolution* solution,
                         RecoveryScratch& ws) const {
     LqSolution& sol = *solution;
@@ -293,8 +294,10 @@ class RiccatiSolver {
       for (int i = 0; i < nc; ++i) sol.nu[k](ps.row_perm(i)) = -nu_p(i);
       sol.nu[k].tail(sol.nu[k].size() - nc).setZero();
     }
+    // The costates this stage read (k + 1) or that no other stage reads (0): the check may run
+    // while another thread writes lambda[k] (recoverCostate(k) of a concurrent caller).
     const bool finite = sol.du[k].allFinite() && sol.nu[k].allFinite() &&
-                        sol.lambda[k].allFinite();
+                        sol.lambda[k + 1].allFinite() && (k > 0 || sol.lambda[0].allFinite());
     return finite ? QpStatus::kSuccess : QpStatus::kNumericalFailure;
   }
 

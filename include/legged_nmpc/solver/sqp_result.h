@@ -60,14 +60,16 @@ struct SqpIterationStats {
   FilterStepType step_type = FilterStepType::kNone;  ///< Branch of Algorithm 1 that accepted.
   QpStatus qp_status = QpStatus::kSuccess;           ///< Status of this iteration's QP.
   /// Wall time of the pipelined section: LQ approximation, equality projection and Riccati
-  /// backward pass (they overlap when multithreaded, see SqpSolver::approximateAndFactor).
+  /// backward pass (they overlap when multithreaded, see SqpSolver::approximateAndSolveQp).
   double factorization_ms = 0.0;
   /// Time spent in the LQ approximation of all nodes, summed over threads (with one thread,
   /// its part of factorization_ms; with T threads it can exceed that wall time).
   double lq_approximation_ms = 0.0;
   double projection_ms = 0.0;  ///< Time spent in the equality projection, summed over threads.
   double backward_ms = 0.0;    ///< Time of the backward steps (one thread, serial).
-  double riccati_ms = 0.0;   ///< Riccati forward pass + back-substitution (gains, multipliers).
+  /// Riccati forward pass + back-substitution (gains, multipliers), wall time from the end of
+  /// the backward pass (if the backward pass stopped early: the rest of the section).
+  double riccati_ms = 0.0;
   double line_search_ms = 0.0;       ///< All trial evaluations of the line search (parallel).
   double total_ms = 0.0;             ///< The whole iteration.
 };

@@ -31,8 +31,9 @@ struct SqpSettings {
   double alpha_decay = 0.5;
   /// Smallest step length tried before the line search gives up.
   double alpha_min = 1e-4;
-  /// Threads for the per-node work (LQ approximation, line-search evaluations), >= 1; the
-  /// caller is one of them. Results are bit-identical for every thread count.
+  /// Threads for the per-node work (LQ approximation, projection and back-substitution, with
+  /// the Riccati recursion pipelined behind them; line-search evaluations), >= 1; the caller is
+  /// one of them. Results are bit-identical for every thread count.
   int num_threads = 2;
   /// Return the feedback gains K_k of the last QP in SqpResult (else K_k = 0: feedforward).
   bool use_feedback_policy = true;

@@ -34,8 +34,9 @@
 /// naming expected and actual size) and then neither throws nor allocates (after the first
 /// call, with verbose off); bad numbers end the solve with a status, and the returned
 /// trajectories are the last finite iterate (all zero if even the guess was not finite).
-/// Results do not depend on num_threads: every node is computed by a fixed thread into its own
-/// slot and all sums run serially in node order.
+/// Results do not depend on num_threads: every node's and stage's work is a pure function of
+/// its inputs written into its own slot (which thread does it may vary), the recursions run in
+/// their fixed order, and all sums run serially in node order.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -323,6 +324,8 @@ class SqpSolver {
   bool approximateAndSolveQp(Clock::time_point t0, Merit* merit_out, QpStatus* qp,
                              SqpIterationStats* stats) {
     lq_.dx0() = x_hat_ - x_[0];
+    // The LQ stages keep the sizes they were allocated with (ShootingProblem's contract), so
+    // their dimensions are checked once, before they are filled.
     QpStatus backward = qp_.checkDimensions(lq_);
     QpStatus forward = QpStatus::kSuccess;
     const int threads = pool_.numThreads();
