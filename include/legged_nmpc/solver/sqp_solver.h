@@ -433,7 +433,8 @@ class SqpSolver {
             forward_progress_.store(k + 1, std::memory_order_release);
           }
           forward = qp_.endForwardPass(&solution_);
-          for (int k = n_ - 1; k >= 0 && recoverUnit(k); --k) {
+          for (int k = n_ - 1; k >= 0; --k) {
+            if (!recoverUnit(k)) break;  // the lower-stage threads got this far up
           }
         }
       }
@@ -455,22 +456,15 @@ class SqpSolver {
     if (!std::isfinite(merit_out->cost) || !std::isfinite(merit_out->violation)) return false;
     *qp = backward;
     if (backward == QpStatus::kInvalidDimensions) return true;
-    for (int k = 0; k < n_; ++k) {
-      const QpStatus sk = projection_status_[static_cast<std::size_t>(k)];
-      if (sk != QpStatus::kSuccess) {
-        *qp = qp_.reportProjectionFailure(sk, k);
-        return true;
-      }
+    if (const int k = firstFailedStage(projection_status_); k >= 0) {
+      *qp = qp_.reportProjectionFailure(projection_status_[static_cast<std::size_t>(k)], k);
+      return true;
     }
     if (backward != QpStatus::kSuccess) return true;
     *qp = forward;
     if (!hasSolution(forward)) return true;
-    for (int k = 0; k < n_; ++k) {
-      const QpStatus sk = recovery_status_[static_cast<std::size_t>(k)];
-      if (sk != QpStatus::kSuccess) {
-        *qp = qp_.reportRecoveryFailure(sk, k);
-        return true;
-      }
+    if (const int k = firstFailedStage(recovery_status_); k >= 0) {
+      *qp = qp_.reportRecoveryFailure(recovery_status_[static_cast<std::size_t>(k)], k);
     }
     return true;
   }
@@ -493,15 +487,20 @@ class SqpSolver {
     pool_.parallelFor(n_, [this](int begin, int end, int thread) {
       RiccatiSolver::RecoveryScratch& rs = recovery_scratch_[static_cast<std::size_t>(thread)];
       for (int k = begin; k < end; ++k) {
-        projection_status_[static_cast<std::size_t>(k)] =
-            qp_.recoverStage(lq_, k, &solution_, rs);
+        recovery_status_[static_cast<std::size_t>(k)] = qp_.recoverStage(lq_, k, &solution_, rs);
       }
     });
-    for (int k = 0; k < n_; ++k) {
-      const QpStatus sk = projection_status_[static_cast<std::size_t>(k)];
-      if (sk != QpStatus::kSuccess) return qp_.reportRecoveryFailure(sk, k);
+    const int k = firstFailedStage(recovery_status_);
+    return k < 0 ? QpStatus::kSuccess
+                 : qp_.reportRecoveryFailure(recovery_status_[static_cast<std::size_t>(k)], k);
+  }
+
+  // The first stage whose status is not kSuccess, or -1.
+  static int firstFailedStage(const std::vector<QpStatus>& status) {
+    for (std::size_t k = 0; k < status.size(); ++k) {
+      if (status[k] != QpStatus::kSuccess) return static_cast<int>(k);
     }
-    return QpStatus::kSuccess;
+    return -1;
   }
 
   // Merit of (x_, u_) + alpha (dx, du) into x_trial_, u_trial_.
@@ -632,7 +631,7 @@ class SqpSolver {
   ThreadPool pool_;
   std::vector<ProjectionScratch> projection_scratch_;  // one per thread
   std::vector<RiccatiSolver::RecoveryScratch> recovery_scratch_;  // one per thread
-  std::vector<QpStatus> projection_status_;  // per stage, of the last projection / recover()
+  std::vector<QpStatus> projection_status_;  // per stage, of the last projection
   // approximateAndSolveQp(): per stage, projected (ready_), back-substitution unit taken
   // (claimed_) and its status; the forward pass's progress (-1: no QP solution) and the next
   // unit for the lower-stage threads; per-thread phase times.
