@@ -25,7 +25,8 @@ void expectProjectionReproducesStage(const LqProblem& problem, std::mt19937& rng
   const Eigen::MatrixXd Qu = projection.rotationMatrix(0);
   EXPECT_LT((Qu.transpose() * Qu - Eigen::MatrixXd::Identity(nu, nu)).norm(), 1e-13);
   EXPECT_LT((st.D() * Qu.rightCols(m)).norm(), 1e-12);
-  const Eigen::MatrixXd Bt = ps.BA.leftCols(m), At = ps.BA.middleCols(m, nx);
+  const Eigen::MatrixXd Bt = ps.BAt.topRows(m).transpose();
+  const Eigen::MatrixXd At = ps.BAt.middleRows(m, nx).transpose();
   Eigen::MatrixXd H = ps.H.topLeftCorner(m + nx, m + nx).selfadjointView<Eigen::Lower>();
   for (int trial = 0; trial < 3; ++trial) {
     const Eigen::VectorXd dx = randomGaussianMatrix(nx, 1, rng);

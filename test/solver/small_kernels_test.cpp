@@ -23,7 +23,7 @@ Eigen::MatrixXd randomMatrix(int rows, int cols, std::mt19937& rng) {
 }
 
 // C = C0 op X Y^T on blocks of larger matrices (leading dimensions != rows), every tile path
-// (8-, 4- and 1-row tiles; 1..4-column blocks), against Eigen; entries outside the written part
+// (12-, 8-, 4- and 1-row tiles; 1..4-column blocks), against Eigen; entries outside the written part
 // must be untouched.
 // kR = kNT: C op X Y^T with Y stored n x k; kNN: C op X B with B stored k x n.
 template <Part kPart, Op kOp, Right kR = Right::kNT>
@@ -60,7 +60,7 @@ void checkAgainstEigen(int m, int n, int k, std::mt19937& rng) {
 
 TEST(SmallKernels, GemmNtMatchesEigenForAllTileShapes) {
   std::mt19937 rng(7);
-  for (int m = 1; m <= 21; m += 1) {
+  for (int m = 1; m <= 29; m += 1) {  // 12 + 12 + 4 + 1: every combination of tiles
     for (int n : {1, 2, 3, 4, 5, 7, 9}) {
       for (int k : {0, 1, 3, 10}) {
         checkAgainstEigen<Part::kFull, Op::kAssign>(m, n, k, rng);
@@ -149,7 +149,7 @@ TEST(SmallKernels, CholeskyPanelRejectsIndefiniteAndNonFinitePivots) {
 
 TEST(SmallKernels, SolveRightLowerInvertsTheProduct) {
   std::mt19937 rng(11);
-  for (int m : {1, 2, 7, 10}) {
+  for (int m : {1, 2, 3, 4, 5, 7, 8, 9, 10, 13}) {  // 1..4-column blocks, 1..4 of them
     Eigen::MatrixXd L = randomMatrix(m, m, rng).triangularView<Eigen::Lower>();
     L.diagonal().array() = L.diagonal().array().abs() + 1.0;
     const Eigen::MatrixXd X = randomMatrix(13, m, rng);

@@ -37,8 +37,9 @@
 /// with QG. A selected input is then du_j = (Khat_S dx + khat_S) exactly, so for "f = 0" rows
 /// with C = 0 the step on f is exactly -f (a swing force that is zero stays exactly zero).
 ///
-/// The projected stage is stored in the layout the Riccati recursion wants: BA = [B~ A~]
-/// (nx_{k+1} x (m + nx)), the Hessian H = [R~ S~; S~^T Q~] ((m + nx) x (m + nx), lower triangle
+/// The projected stage is stored in the layout the Riccati recursion wants: BAt = [B~ A~]^T
+/// ((m + nx) x nx_{k+1}: the left factor of its products, with contiguous columns, so the
+/// serial backward pass does not transpose it), the Hessian H = [R~ S~; S~^T Q~] ((m + nx) x (m + nx), lower triangle
 /// valid) and the gradient h = [r~; q~]. Stages without equalities are copied into the same
 /// layout, so the recursion has one code path.
 ///
@@ -81,7 +82,7 @@ struct ProjectedStage {
     QG.setIdentity(nu, nu);
     Khat.setZero(nc_cap, nx);
     khat.setZero(nc_cap);
-    BA.setZero(nx_next, nu + nx);
+    BAt.setZero(nu + nx, nx_next);
     b.setZero(nx_next);
     H.setZero(nu + nx, nu + nx);
     h.setZero(nu + nx);
@@ -117,7 +118,7 @@ struct ProjectedStage {
   Eigen::MatrixXd Khat;         ///< nc_cap x nx: v1 = Khat dx + khat (first nc rows valid).
   Eigen::VectorXd khat;         ///< nc_cap.
 
-  Eigen::MatrixXd BA;  ///< nx_next x (nu + nx): [B~ A~] in its first m + nx columns.
+  Eigen::MatrixXd BAt;  ///< (nu + nx) x nx_next: [B~ A~]^T in its first m + nx rows.
   Eigen::VectorXd b;   ///< nx_next: b~.
   Eigen::MatrixXd H;   ///< (nu + nx)^2: [R~ S~; S~^T Q~] in its leading (m + nx) block (lower).
   Eigen::VectorXd h;   ///< nu + nx: [r~; q~] in its first m + nx entries.
@@ -131,6 +132,7 @@ struct ProjectionScratch {
   /// @p nc_cap equalities.
   ProjectionScratch(int nx, int nx_next, int nu, int nc_cap) {
     Bhat.setZero(nx_next, nu);
+    BhatG.setZero(nx_next, nu);
     RQ_S.setZero(nu, nu + nx);
     Rhat_Shat.setZero(nu, nu + nx);
     M.setZero(nc_cap, nx);
@@ -140,6 +142,7 @@ struct ProjectionScratch {
     work.setZero(std::max(nu, nx) + 1);
   }
   Eigen::MatrixXd Bhat;       ///< nx_next x nu: B Qu (rotated order).
+  Eigen::MatrixXd BhatG;      ///< nx_next x nG: the G columns of B Qu before they go to Bhat.
   Eigen::MatrixXd RQ_S;       ///< nu x (nu + nx): [R Qu, S] with rows in [S | G | O] order.
   Eigen::MatrixXd Rhat_Shat;  ///< nu x (nu + nx): Qu^T [R Qu, S] = [Rhat, Shat].
   Eigen::MatrixXd M;          ///< nc x nx: Mz.
@@ -191,8 +194,8 @@ class ConstraintProjection {
       ps.ns = ps.nG = 0;
       ps.s_zero = false;  // not used without equalities: S is copied as it is
       ps.c = 0.0;
-      ps.BA.leftCols(nu) = stage.B;
-      ps.BA.middleCols(nu, nx) = stage.A;
+      ps.BAt.topRows(nu) = stage.B.transpose();
+      ps.BAt.middleRows(nu, nx) = stage.A.transpose();
       ps.b = stage.b;
       ps.H.topLeftCorner(nu, nu).triangularView<Eigen::Lower>() = stage.R;
       ps.H.block(nu, 0, nx, nu) = stage.S.transpose();
@@ -263,14 +266,14 @@ class ConstraintProjection {
     if (nG > 0) {
       const auto QG = ps.QG.topLeftCorner(nG, nG);
       const int ldq = ld(ps.QG), ldrq = ld(sc.RQ_S), ldrs = ld(sc.Rhat_Shat);
-      // Column blocks of R Qu and B Qu (scratch: Rhat_Shat and BA are fully rewritten below).
+      // Column blocks of R Qu and B Qu (scratch: Rhat_Shat is fully rewritten below).
       auto tmp_r = Rhat_Shat.leftCols(nG);
       kernels::gemmNN<Part::kFull, Op::kAssign>(nu, nG, nG, &RQ_S(0, ns), ldrq, QG.data(), ldq,
                                                 tmp_r.data(), ldrs);
       RQ_S.middleCols(ns, nG) = tmp_r;
-      auto tmp_b = ps.BA.leftCols(nG);  // BA is written after Bhat is final
+      auto tmp_b = sc.BhatG.topLeftCorner(ps.nx_next, nG);
       kernels::gemmNN<Part::kFull, Op::kAssign>(ps.nx_next, nG, nG, &Bhat(0, ns), ld(sc.Bhat),
-                                                QG.data(), ldq, tmp_b.data(), ld(ps.BA));
+                                                QG.data(), ldq, tmp_b.data(), ld(sc.BhatG));
       Bhat.middleCols(ns, nG) = tmp_b;
       Rhat_Shat.topLeftCorner(ns, width) = RQ_S.topLeftCorner(ns, width);
       auto QGt = sc.QGt.topLeftCorner(nG, nG);
@@ -296,12 +299,12 @@ class ConstraintProjection {
     KzT = Kz.transpose();
     const int ldk = ld(ps.Khat), ldkt = ld(sc.KzT), ldrs = ld(sc.Rhat_Shat), ldh = ld(ps.H);
 
-    // Dynamics: [B~ A~], b~ (A~ = A + Bhat1_z Kz).
-    ps.BA.leftCols(m) = Bhat.rightCols(m);
-    auto At = ps.BA.middleCols(m, nx);
-    kernels::gemmNN<Part::kFull, Op::kAdd>(ps.nx_next, nx, nz, &Bhat(0, z0), ld(sc.Bhat),
-                                           &ps.Khat(z0, 0), ldk, stage.A.data(), ld(stage.A),
-                                           At.data(), ld(ps.BA));
+    // Dynamics: [B~ A~]^T, b~ (A~^T = A^T + Kz^T Bhat1_z^T).
+    ps.BAt.topRows(m) = Bhat.rightCols(m).transpose();
+    auto AtT = ps.BAt.middleRows(m, nx);
+    AtT = stage.A.transpose();
+    kernels::gemmNT<Part::kFull, Op::kAdd>(nx, ps.nx_next, nz, KzT.data(), ldkt, &Bhat(0, z0),
+                                           ld(sc.Bhat), AtT.data(), ld(ps.BAt));
     ps.b = stage.b;
     ps.b.noalias() += Bhat1 * khat;
 

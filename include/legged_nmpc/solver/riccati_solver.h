@@ -11,6 +11,9 @@
 ///     K~  = -L^-T Z,  k~ = -L^-T z                 (du~ = K~ dx + k~)
 ///     P_k = W_xx - Z^T Z,  p_k = w_x - Z^T z
 ///     c_k = c_{k+1} + c~_k + 1/2 b~^T P_{k+1} b~ + p_{k+1}^T b~ - 1/2 z^T z
+/// W is formed in two parts, its first m columns [W_uu; W_xu] in the stage's factor panel and
+/// W_xx straight into P_k; the panel keeps L and, in place of Z^T once P_k is done, K~^T (the
+/// back-substitution transposes it only when gains are asked for).
 /// Forward pass: dx_0 = dx0, du~_k = K~ dx_k + k~, dx_{k+1} = A~ dx_k + B~ du~_k + b~.
 /// Back-substitution: du_k = Qu [Khat dx_k + khat; du~_k], gains in the original input space
 /// K_k = Qu [Khat; K~] = P K~ + K_proj, lambda_k = P_k dx_k + p_k, and the equality multipliers
@@ -73,11 +76,9 @@ class RiccatiSolver {
     int nx_max = 1, nu_max = 0;
     for (int n : dims.nx) nx_max = std::max(nx_max, n);
     for (int n : dims.nu) nu_max = std::max(nu_max, n);
-    ws_.KtT.setZero(nx_max, std::max(nu_max, 1));
-    ws_.T.setZero(nu_max + nx_max, nx_max);
     ws_.G.setZero(nu_max + nx_max, nx_max);
-    ws_.W.setZero(nu_max + nx_max, nu_max + nx_max);
     ws_.w.setZero(nu_max + nx_max);
+    ws_.z.setZero(std::max(nu_max, 1));
     ws_.L.setZero(nu_max + nx_max, std::max(nu_max, 1));
     ws_.ux.setZero(nu_max + nx_max);
     ws_.Pb.setZero(nx_max);
@@ -85,10 +86,11 @@ class RiccatiSolver {
     nu_max_ = nu_max;
     ws_.recovery = makeRecoveryScratch();
     for (int k = 0; k < dims.horizon(); ++k) {
-      Gains g;
-      g.KK.setZero(dims.nu[k], dims.nx[k]);
-      g.kk.setZero(dims.nu[k]);
-      gains_.push_back(std::move(g));
+      Factor f;
+      f.LZ.setZero(dims.nu[k] + dims.nx[k], std::max(dims.nu[k], 1));
+      f.k.setZero(dims.nu[k]);
+      f.du.setZero(dims.nu[k]);
+      factors_.push_back(std::move(f));
     }
   }
 
@@ -188,14 +190,19 @@ class RiccatiSolver {
   void forwardStage(int k, LqSolution* solution) {
     LqSolution& sol = *solution;
     const ProjectedStage& ps = projection_.projected(k);
-    const Gains& gk = gains_[static_cast<std::size_t>(k)];
+    Factor& f = factors_[static_cast<std::size_t>(k)];
     const int m = ps.m, nx = ps.nx;
     auto ux = ws_.ux.head(m + nx);
     ux.tail(nx) = sol.dx[k];
-    ux.head(m) = gk.kk.tail(m);
-    ux.head(m).noalias() += gk.KK.bottomRows(m) * sol.dx[k];
+    if (m > 0) {
+      // du~ = K~ dx + k~ with the panel holding -K~^T.
+      auto du = ux.head(m);
+      du = f.k.head(m);
+      du.noalias() -= f.LZ.block(m, 0, nx, m).transpose() * sol.dx[k];
+      f.du.head(m) = du;
+    }
     sol.dx[k + 1] = ps.b;
-    sol.dx[k + 1].noalias() += ps.BA.leftCols(m + nx) * ux;
+    sol.dx[k + 1].noalias() += ps.BAt.topRows(m + nx).transpose() * ux;
   }
   QpStatus endForwardPass(const LqSolution* solution) {
     const LqSolution& sol = *solution;
@@ -251,18 +258,14 @@ class RiccatiSolver {
     LqSolution& sol = *solution;
     const ProjectedStage& ps = projection_.projected(k);
     const LqStage& stage = problem.stage(k);
-    const Gains& gk = gains_[static_cast<std::size_t>(k)];
+    const Factor& f = factors_[static_cast<std::size_t>(k)];
     const int nc = ps.nc, m = ps.m, nu = ps.nu;
     sol.nc[k] = nc;
     auto u_rot = ws.ux.head(nu);  // [v1; du~] in rotated coordinates
-    u_rot.tail(m) = gk.kk.tail(m);
-    u_rot.tail(m).noalias() += gk.KK.bottomRows(m) * sol.dx[k];
+    u_rot.tail(m) = f.du.head(m);
     if (nc == 0) {
       sol.du[k] = u_rot;
-      if (settings_.compute_feedback_gains) {
-        sol.K[k] = gk.KK;
-        sol.k_ff[k] = gk.kk;
-      }
+      if (settings_.compute_feedback_gains) projectedGains(k, sol.K[k], sol.k_ff[k]);
       sol.nu[k].setZero();
     } else {
       u_rot.head(nc) = ps.khat.head(nc);
@@ -271,10 +274,11 @@ class RiccatiSolver {
         // [Khat; K~] and [khat; k~] in scratch (rotateToOriginal consumes its input).
         auto KK = ws.KK.topLeftCorner(nu, ps.nx);
         KK.topRows(nc) = ps.Khat.topRows(nc);
-        KK.bottomRows(m) = gk.KK.bottomRows(m);
         auto kk = ws.vec.head(nu);
         kk.head(nc) = ps.khat.head(nc);
-        kk.tail(m) = gk.kk.tail(m);
+        auto K_tilde = KK.bottomRows(m);
+        auto k_tilde = kk.tail(m);
+        projectedGains(k, K_tilde, k_tilde);
         projection_.rotateToOriginal(k, KK, sol.K[k]);
         projection_.rotateToOriginal(k, kk, sol.k_ff[k]);
       }
@@ -317,47 +321,59 @@ class RiccatiSolver {
 
  private:
   // Scratch shared by all stages (sized for the largest): per-stage copies would push the
-  // working set out of cache. Only the gains of the rotated problem persist per stage.
+  // working set out of cache. Only the factors of the input Hessians persist per stage.
   struct Workspace {
-    Eigen::MatrixXd KtT;  // nx x m: K~^T
-    Eigen::MatrixXd T;    // (m + nx) x nx_next: [B~ A~]^T
     Eigen::MatrixXd G;    // (m + nx) x nx_next: T P_{k+1}
-    Eigen::MatrixXd W;    // (m + nx)^2, lower: H + BA^T P BA; Cholesky in W_uu; Z^T in W_xu
     Eigen::VectorXd w;    // m + nx
+    Eigen::VectorXd z;    // m: L^-1 w_u
     Eigen::MatrixXd L;    // (m + nx) x m: copy of [W_uu; W_xu] for regularization retries
     Eigen::VectorXd ux;   // nu + nx
     Eigen::VectorXd Pb;   // nx_next
     RecoveryScratch recovery;  // of the serial recoverSolution()
   };
-  struct Gains {
-    Eigen::MatrixXd KK;  // nu x nx: [Khat; K~] (rotated input coordinates)
-    Eigen::VectorXd kk;  // nu: [khat; k~]
+  // What the backward pass keeps of stage k: the Cholesky factor L of the input Hessian and
+  // the gains of the rotated problem, K~ as its transpose (the forward pass's product reads
+  // its columns; the back-substitution transposes it, on whichever thread recovers the stage,
+  // only when gains are asked for).
+  struct Factor {
+    Eigen::MatrixXd LZ;  // (nu + nx) x nu: [L; -K~^T] in its first m + nx rows and m columns
+    Eigen::VectorXd k;   // nu: k~ in its first m entries
+    Eigen::VectorXd du;  // nu: du~ of the last forward pass in its first m entries
   };
+
+  // K~ (m x nx) into @p K and k~ (m) into @p kff, for stage k.
+  template <typename KBlock, typename KffBlock>
+  void projectedGains(int k, KBlock&& K, KffBlock&& kff) const {
+    const Factor& f = factors_[static_cast<std::size_t>(k)];
+    const int m = projection_.projected(k).m, nx = projection_.projected(k).nx;
+    K = -f.LZ.block(m, 0, nx, m).transpose();
+    kff = f.k.head(m);
+  }
 
   QpStatus backwardStep(int k, LqSolution& sol) {
     const ProjectedStage& ps = projection_.projected(k);
     Workspace& ws = ws_;
-    Gains& gk = gains_[static_cast<std::size_t>(k)];
+    Factor& f = factors_[static_cast<std::size_t>(k)];
     const int m = ps.m, nx = ps.nx, d = m + ps.nx;
     const Eigen::MatrixXd& P_next = sol.P[k + 1];
     const Eigen::VectorXd& p_next = sol.p[k + 1];
-    const auto BA = ps.BA.leftCols(d);
-
     const int n1 = ps.nx_next;
 
-    // W = H + T (T P)^T with T = BA^T, so that both products have a column-major left factor
-    // with contiguous columns (small_kernels.h); G = T P = (P BA)^T.
-    auto T = ws.T.topLeftCorner(d, n1);
-    T = BA.transpose();
+    // W = H + T (T P)^T with T = BA^T as the projection stores it, so that both products have a
+    // column-major left factor with contiguous columns (small_kernels.h); G = T P = (P BA)^T.
+    // W is formed in two parts: its first m columns [W_uu; W_xu] in the stage's factor panel,
+    // W_xx straight into P_k (which is W_xx - Z^T Z).
+    const auto T = ps.BAt.topLeftCorner(d, n1);
+    const int ldt = kernels::ld(ps.BAt), ldh = kernels::ld(ps.H);
     auto G = ws.G.topLeftCorner(d, n1);
     using kernels::ld;
     using kernels::Op;
     using kernels::Part;
-    kernels::gemmNT<Part::kFull, Op::kAssign>(d, n1, n1, T.data(), ld(ws.T), P_next.data(),
+    kernels::gemmNT<Part::kFull, Op::kAssign>(d, n1, n1, T.data(), ldt, P_next.data(),
                                               ld(P_next), G.data(), ld(ws.G));
-    auto W = ws.W.topLeftCorner(d, d);
-    kernels::gemmNT<Part::kLower, Op::kAdd>(d, d, n1, T.data(), ld(ws.T), G.data(), ld(ws.G),
-                                            ps.H.data(), ld(ps.H), W.data(), ld(ws.W));
+    Eigen::MatrixXd& P = sol.P[k];
+    kernels::gemmNT<Part::kLower, Op::kAdd>(nx, nx, n1, T.data() + m, ldt, G.data() + m,
+                                            ld(ws.G), &ps.H(m, m), ldh, P.data(), ld(P));
     auto Pb = ws.Pb.head(n1);
     Pb = p_next;
     Pb.noalias() += P_next * ps.b;
@@ -366,32 +382,30 @@ class RiccatiSolver {
     w.noalias() += T * Pb;
     double c = sol.value_constant[k + 1] + ps.c + ps.b.dot(p_next) + 0.5 * ps.b.dot(Pb - p_next);
 
-    Eigen::MatrixXd& P = sol.P[k];
     auto p = sol.p[k].head(nx);
     if (m > 0) {
-      // One left-looking Cholesky of the panel [W_uu; W_xu]: L in W_uu, Z^T = W_xu L^-T below.
-      const QpStatus s = factorInputPanel(d, m);
+      // The panel [W_uu (lower); W_xu] and its left-looking Cholesky: L in W_uu, Z^T =
+      // W_xu L^-T below.
+      kernels::gemmNT<Part::kLower, Op::kAdd>(d, m, n1, T.data(), ldt, G.data(), ld(ws.G),
+                                              ps.H.data(), ldh, f.LZ.data(), ld(f.LZ));
+      const QpStatus s = factorInputPanel(f, d, m);
       if (s != QpStatus::kSuccess) return s;
-      const auto L = W.topLeftCorner(m, m).triangularView<Eigen::Lower>();
-      auto Zt = W.block(m, 0, nx, m);
-      auto z = w.head(m);
-      L.solveInPlace(z);
-      // K~ = -L^-T Z = -(Z^T L^-1)^T: a right-side solve on a copy of Z^T (nx x m), by columns.
-      auto KtT = ws.KtT.topLeftCorner(nx, m);
-      KtT = Zt;
-      kernels::solveRightLower(nx, m, W.data(), ld(ws.W), KtT.data(), ld(ws.KtT));
-      gk.KK.bottomRows(m) = -KtT.transpose();
-      auto kt = gk.kk.tail(m);
-      kt = -z;
-      L.transpose().solveInPlace(kt);
-      kernels::gemmNT<Part::kLower, Op::kSubtract>(nx, nx, m, Zt.data(), ld(ws.W), Zt.data(),
-                                                   ld(ws.W), W.bottomRightCorner(nx, nx).data(),
-                                                   ld(ws.W), P.data(), ld(P));
+      const auto Zt = f.LZ.block(m, 0, nx, m);
+      auto z = ws.z.head(m);
+      z = w.head(m);
+      f.LZ.topLeftCorner(m, m).triangularView<Eigen::Lower>().solveInPlace(z);
+      kernels::gemmNT<Part::kLower, Op::kSubtract>(nx, nx, m, Zt.data(), ld(f.LZ), Zt.data(),
+                                                   ld(f.LZ), P.data(), ld(P));
       p = w.tail(nx);
       p.noalias() -= Zt * z;
       c -= 0.5 * z.squaredNorm();
+      // The gains, K~^T = -Z^T L^-1 (in place of Z^T, which is no longer needed) and
+      // k~ = -L^-T z.
+      kernels::solveRightLower(nx, m, f.LZ.data(), ld(f.LZ), f.LZ.data() + m, ld(f.LZ));
+      auto kt = f.k.head(m);
+      kt = -z;
+      f.LZ.topLeftCorner(m, m).triangularView<Eigen::Lower>().transpose().solveInPlace(kt);
     } else {
-      P.triangularView<Eigen::Lower>() = W;
       p = w;
     }
     symmetrizeFromLower(P);
@@ -399,20 +413,20 @@ class RiccatiSolver {
     return QpStatus::kSuccess;
   }
 
-  // Cholesky of the input panel [W_uu; W_xu] (first m columns of ws_.W, d rows) in place; if
+  // Cholesky of the input panel [W_uu; W_xu] (first m columns of f.LZ, d rows) in place; if
   // W_uu is not positive definite, retries on W_uu + rho I (see the file comment).
-  QpStatus factorInputPanel(int d, int m) {
-    double* panel = ws_.W.data();
-    const int ld = kernels::ld(ws_.W);
+  QpStatus factorInputPanel(Factor& f, int d, int m) {
+    double* panel = f.LZ.data();
+    const int ld = kernels::ld(f.LZ);
     auto backup = ws_.L.topLeftCorner(d, m);
-    backup = ws_.W.topLeftCorner(d, m);
+    backup = f.LZ.topLeftCorner(d, m);
     if (kernels::choleskyPanel(d, m, panel, ld)) return QpStatus::kSuccess;
     if (!backup.allFinite()) return QpStatus::kNumericalFailure;
     const double scale = std::max(1.0, backup.diagonal().cwiseAbs().maxCoeff());
     for (double rho = settings_.regularization_initial * scale;
          rho <= settings_.regularization_max * scale; rho *= settings_.regularization_growth) {
-      ws_.W.topLeftCorner(d, m) = backup;
-      ws_.W.diagonal().head(m).array() += rho;
+      f.LZ.topLeftCorner(d, m) = backup;
+      f.LZ.diagonal().head(m).array() += rho;
       if (kernels::choleskyPanel(d, m, panel, ld)) {
         ++info_.num_regularized_stages;
         info_.max_regularization = std::max(info_.max_regularization, rho);
@@ -457,7 +471,7 @@ class RiccatiSolver {
   ConstraintProjection projection_;
   int nx_max_ = 1, nu_max_ = 0;
   Workspace ws_;
-  std::vector<Gains> gains_;
+  std::vector<Factor> factors_;
   RiccatiInfo info_;
 };
 

@@ -294,11 +294,13 @@ class SqpSolver {
   }
 
   // Time of a backward step / time of the LQ approximation + projection of a stage, used to
-  // split the stages in approximateAndSolveQp(). Measured per stage on the SRBD trot problem:
-  // 4.2 / (10.5 + 7.0) us = 0.24, but with both threads busy a stage costs ~15 % more (shared
-  // memory bandwidth) and the split is best found by timing: SRBD, 2 threads, three interleaved
-  // runs of each value: 0.12: 1.13 ms, 0.2: 1.10, 0.3: 1.06, 0.4: 1.16, 0.5: 1.22.
-  static constexpr double kBackwardToStageRatio = 0.3;
+  // split the stages in approximateAndSolveQp(). The per-stage ratio alone does not give the
+  // best split (with both threads busy a stage costs ~15 % more, shared memory bandwidth), so it
+  // is found by timing, 2 threads, interleaved runs, medians in ms (SRBD / full):
+  //   backward step 4.2 us: 0.12: 1.13, 0.2: 1.10, 0.3: 1.06, 0.4: 1.16, 0.5: 1.22 (SRBD);
+  //   backward step 3.6 us (gains kept transposed, W_xx formed in P_k), four runs each:
+  //   0.15: 0.98 / 1.18, 0.22: 0.94 / 1.18, 0.3: 0.97 / 1.25.
+  static constexpr double kBackwardToStageRatio = 0.22;
 
   // One SQP iteration's LQ approximation and QP solution in one pipelined parallel section.
   //  - Approximation, projection, backward pass: each stage is approximated and projected right
