@@ -112,6 +112,18 @@ TEST(SmallKernels, GemmNtOnTheRiccatiSizes) {
   checkAgainstEigen<Part::kFull, Op::kAssign>(34, 24, 24, rng);  // G = [B A]^T P
   checkAgainstEigen<Part::kLower, Op::kAdd>(34, 34, 24, rng);    // W += T G^T
   checkAgainstEigen<Part::kLower, Op::kSubtract>(24, 24, 10, rng);  // P -= Z^T Z
+  checkAgainstEigen<Part::kLower, Op::kAdd>(34, 10, 24, rng);  // [W_uu; W_xu] += T G_u^T
+}
+
+// Part::kLower on a tall C (m > n): the lower trapezoid.
+TEST(SmallKernels, GemmNtLowerTrapezoid) {
+  std::mt19937 rng(13);
+  for (int n : {1, 3, 4, 5, 10}) {
+    for (int m : {n, n + 1, n + 7, n + 24}) {
+      checkAgainstEigen<Part::kLower, Op::kAdd>(m, n, 24, rng);
+      checkAgainstEigen<Part::kLower, Op::kAssign>(m, n, 5, rng);
+    }
+  }
 }
 
 // The panel Cholesky against Eigen's LLT of the whole symmetric matrix: its first m columns.

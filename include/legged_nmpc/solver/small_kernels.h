@@ -193,9 +193,10 @@ inline void columnBlock(int i0, int m, int nc, int k, const double* x, int ldx, 
 
 /// C = X Y^T, C = C_in + X Y^T or C = C_in - X Y^T (kOp) for X (m x k, leading dimension ldx),
 /// Y (n x k, ldy), C and C_in (m x n, ldc and ldi), all column-major; C_in may be C itself (then
-/// C += / -= X Y^T). Part::kLower (m == n) computes the lower triangle only, at the granularity of
-/// 4-column blocks: it also writes the entries above the diagonal inside the 4 x 4 diagonal
-/// blocks (with the same formula), and nothing else above the diagonal.
+/// C += / -= X Y^T). Part::kLower (m >= n) computes the lower triangle (the lower trapezoid if
+/// m > n) only, at the granularity of 4-column blocks: it also writes the entries above the
+/// diagonal inside the 4 x 4 diagonal blocks (with the same formula), and nothing else above
+/// the diagonal.
 template <Part kPart = Part::kFull, Op kOp = Op::kAdd, Right kR = Right::kNT>
 inline void gemm(int m, int n, int k, const double* x, int ldx, const double* y, int ldy,
                  const double* c_in, int ldi, double* c, int ldc) {
