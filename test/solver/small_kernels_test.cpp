@@ -171,5 +171,18 @@ TEST(SmallKernels, SolveRightLowerInvertsTheProduct) {
   }
 }
 
+TEST(SmallKernels, SolveRightUpperInvertsTheProduct) {
+  std::mt19937 rng(14);
+  for (int m : {1, 2, 3, 4, 5, 7, 8, 9, 10, 13}) {
+    Eigen::MatrixXd U = randomMatrix(m, m, rng).triangularView<Eigen::Upper>();
+    U.diagonal().array() = U.diagonal().array().abs() + 1.0;
+    const Eigen::MatrixXd X = randomMatrix(13, m, rng);
+    Eigen::MatrixXd storage = randomMatrix(16, m, rng);  // leading dimension 16
+    storage.topRows(13) = X * U;
+    kernels::solveRightUpper(13, m, U.data(), m, storage.data(), 16);
+    EXPECT_LT((storage.topRows(13) - X).cwiseAbs().maxCoeff(), 1e-12) << "m " << m;
+  }
+}
+
 }  // namespace
 }  // namespace legged_nmpc

@@ -227,23 +227,30 @@ class ConstraintProjection {
       // Leading zero rows of Khat: exactly zero when C_S is (for a swing force, C = 0).
       if (ps.khat_zero_rows == a && Khat.row(a).isZero(0.0)) ++ps.khat_zero_rows;
     }
-    const int ng = nc - ns;
+    // The rows z0..nc-1 of Khat that can be non-zero (see below) are formed transposed, as the
+    // columns of Kz^T (nx x nz), which the products below want as a left factor anyway: the
+    // general rows' triangular solve then runs down contiguous columns (kernels) instead of
+    // through Eigen's blocked solver.
+    const int ng = nc - ns, z0 = ps.khat_zero_rows, nz = nc - z0;
+    auto KzT = sc.KzT.topLeftCorner(ps.nx, nz);
+    KzT.leftCols(ns - z0) = Khat.middleRows(z0, ns - z0).transpose();
     if (ng > 0) {
-      auto Kg = Khat.bottomRows(ng);
+      auto KgT = KzT.rightCols(ng);
       auto kg = khat.tail(ng);
       for (int b = 0; b < ng; ++b) {
         const int row = ps.row_perm(ns + b);
-        Kg.row(b) = -stage.C().row(row);
+        KgT.col(b) = -stage.C().row(row).transpose();
         kg(b) = -stage.e()(row);
       }
+      // Kg^T = (-C_g^T - Khat_S^T X) RG^-1, kg = RG^-T (-e_g - X^T khat_S).
       const auto R = ps.Rtri.topLeftCorner(nc, nc);
       const auto Xt = R.topRightCorner(ns, ng).transpose();
-      const int z0 = ps.khat_zero_rows;
-      if (z0 < ns) Kg.noalias() -= Xt.rightCols(ns - z0) * Khat.middleRows(z0, ns - z0);
+      if (z0 < ns) KgT.noalias() -= KzT.leftCols(ns - z0) * R.block(z0, ns, ns - z0, ng);
       if (ns > 0) kg.noalias() -= Xt * khat.head(ns);
-      const auto RGt = R.bottomRightCorner(ng, ng).transpose().triangularView<Eigen::Lower>();
-      RGt.solveInPlace(Kg);
-      RGt.solveInPlace(kg);
+      kernels::solveRightUpper(ps.nx, ng, &ps.Rtri(ns, ns), ld(ps.Rtri), KgT.data(),
+                               ld(sc.KzT));
+      R.bottomRightCorner(ng, ng).transpose().triangularView<Eigen::Lower>().solveInPlace(kg);
+      Khat.bottomRows(ng) = KgT.transpose();
     }
 
     // Rotated input data in the order w = [S | G1 | G2 | O]: gathers by col_perm plus products
@@ -293,10 +300,6 @@ class ConstraintProjection {
     // Rows z0..nc-1 of Khat are the only ones that can be non-zero: a selection row with C = 0
     // (a swing force) fixes its input to a constant, so its Khat row vanishes and every matrix
     // product below shrinks to the nz = nc - z0 remaining rows (8 of 14 in a trot stage).
-    const int z0 = ps.khat_zero_rows, nz = nc - z0;
-    const auto Kz = Khat.bottomRows(nz);
-    auto KzT = sc.KzT.topLeftCorner(nx, nz);
-    KzT = Kz.transpose();
     const int ldk = ld(ps.Khat), ldkt = ld(sc.KzT), ldrs = ld(sc.Rhat_Shat), ldh = ld(ps.H);
 
     // Dynamics: [B~ A~]^T, b~ (A~^T = A^T + Kz^T Bhat1_z^T).

@@ -14,7 +14,7 @@
 ///   outside the matrices is read or written. (Without AVX the twelve accumulators spill: the
 ///   portable path is correct, not fast.)
 /// - choleskyPanel: the first m columns of a Cholesky factor (L and A_21 L^-T in one pass).
-/// - solveRightLower: X L^-1.
+/// - solveRightLower / solveRightUpper: X L^-1 / X U^-1, by blocks of 4 columns.
 ///
 /// Written with GCC/Clang vector extensions (4 doubles): AVX2+FMA code under -march=native,
 /// pairs of SSE2 operations otherwise, scalar loops on other compilers; no intrinsics, no
@@ -291,6 +291,30 @@ inline void solveRightLower(int rows, int m, const double* l, int ldl, double* x
         for (int i = 0; i < rows; ++i) xj[i] -= xp[i] * lpj;
       }
       const double inv = 1.0 / l[j + j * ldl];
+      for (int i = 0; i < rows; ++i) xj[i] *= inv;
+    }
+  }
+}
+
+/// X := X U^-1 for upper triangular U (m x m, ldu) and X (rows x m, ldx), column-major: the
+/// right-side solve X U = B by blocks of 4 columns from the first: block j0..j0+4 -= X(:, ..j0)
+/// U(..j0, j0..j0+4) in one register-blocked product, then the 4 x 4 triangle column by column.
+inline void solveRightUpper(int rows, int m, const double* u, int ldu, double* x, int ldx) {
+  constexpr int kBlock = 4;
+  for (int j0 = 0; j0 < m; j0 += kBlock) {
+    const int j1 = std::min(m, j0 + kBlock);
+    if (j0 > 0) {
+      gemmNN<Part::kFull, Op::kSubtract>(rows, j1 - j0, j0, x, ldx, u + j0 * ldu, ldu,
+                                         x + j0 * ldx, ldx);
+    }
+    for (int j = j0; j < j1; ++j) {
+      double* xj = x + j * ldx;
+      for (int p = j0; p < j; ++p) {
+        const double upj = u[p + j * ldu];
+        const double* xp = x + p * ldx;
+        for (int i = 0; i < rows; ++i) xj[i] -= xp[i] * upj;
+      }
+      const double inv = 1.0 / u[j + j * ldu];
       for (int i = 0; i < rows; ++i) xj[i] *= inv;
     }
   }
