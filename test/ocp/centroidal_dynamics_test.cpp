@@ -169,6 +169,48 @@ TEST_P(CentroidalDynamicsKinds, InterleavedPointsGiveFreshResults) {
   }
 }
 
+// linearizeVaryingRows() into the buffers of the last linearize() rewrites only rows 3..11 and
+// gives exactly what a full linearize() gives; into other buffers (dirty ones here) it falls
+// back to the full linearize(). The rows outside 3..11 are the constants its doc names.
+TEST_P(CentroidalDynamicsKinds, VaryingRowsLinearizationEqualsTheFullOne) {
+  const AnymalC& r = robot();
+  CentroidalDynamics dyn(r.model, r.legs, GetParam());
+  CentroidalDynamics fresh(r.model, r.legs, GetParam());
+  std::mt19937 rng(302);
+  StateVector f, f_ref;
+  StateMatrix A, A_ref, A_other;
+  StateInputMatrix B, B_ref, B_other;
+  dyn.linearize(randomState(r.model, rng), randomInput(rng), f, A, B);
+  for (int trial = 0; trial < 4; ++trial) {
+    const StateVector s = randomState(r.model, rng);
+    const InputVector u = randomInput(rng);
+    fresh.linearize(s, u, f_ref, A_ref, B_ref);
+    dyn.linearizeVaryingRows(s, u, f, A, B);
+    EXPECT_EQ(f, f_ref);
+    EXPECT_EQ(A, A_ref);
+    EXPECT_EQ(B, B_ref);
+    A_other.setConstant(7.0);
+    B_other.setConstant(7.0);
+    dyn.linearizeVaryingRows(s, u, f, A_other, B_other);  // not the remembered buffers
+    EXPECT_EQ(A_other, A_ref);
+    EXPECT_EQ(B_other, B_ref);
+    dyn.linearize(s, u, f, A, B);  // A, B are the remembered buffers again
+  }
+  constexpr int begin = CentroidalDynamics::kVaryingRowBegin;
+  constexpr int end = begin + CentroidalDynamics::kVaryingRowCount;
+  EXPECT_EQ(A_ref.topRows(begin).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(A_ref.bottomRows(kStateDim - end).cwiseAbs().maxCoeff(), 0.0);
+  Eigen::MatrixXd B_const = Eigen::MatrixXd::Zero(kStateDim, kInputDim);
+  for (int leg = 0; leg < kNumLegs; ++leg) {
+    B_const.block(0, input_index::contactForce(leg), 3, 3).diagonal().setConstant(
+        B_ref(0, input_index::contactForce(0)));
+  }
+  B_const.block(end, input_index::kJointVelocities, kNumJoints, kNumJoints).setIdentity();
+  EXPECT_EQ(B_ref.topRows(begin), B_const.topRows(begin));
+  EXPECT_EQ(B_ref.bottomRows(kStateDim - end), B_const.bottomRows(kStateDim - end));
+  EXPECT_GT(B_ref(0, input_index::contactForce(0)), 0.0);
+}
+
 // An external force at the CoM adds f_ext / m to the CoM acceleration and nothing else (no
 // torque, the same Jacobians); changing it invalidates the cached point.
 TEST_P(CentroidalDynamicsKinds, ExternalForceShiftsOnlyTheCoMAcceleration) {

@@ -209,20 +209,44 @@ class CentroidalDynamics {
     update(s, u, kDerivatives);
     f = f_;
     dfds.setZero();
-    dfds.block<3, kStateDim>(state_index::kAngularMomentum, 0) = dsL_ds_;
-    dfds.block<3, kStateDim>(state_index::kBasePosition, 0) = dvWB_ds_;
-    dfds.block<3, kStateDim>(state_index::kBaseOrientation, 0) = dthetadot_ds_;
     dfdu.setZero();
     for (int leg = 0; leg < kNumLegs; ++leg) {
       dfdu.block<3, 3>(state_index::kComVelocity, input_index::contactForce(leg)).diagonal()
           .setConstant(1.0 / mass_);
     }
-    dfdu.block<3, kInputDim>(state_index::kAngularMomentum, 0) = dsL_du_;
-    dfdu.block<3, kInputDim>(state_index::kBasePosition, 0) = dvWB_du_;
-    dfdu.block<3, kInputDim>(state_index::kBaseOrientation, 0) = dthetadot_du_;
     dfdu.block<kNumJoints, kNumJoints>(state_index::kJointPositions,
                                        input_index::kJointVelocities)
         .setIdentity();
+    writeVaryingRows(dfds, dfdu);
+    constant_rows_dfds_ = dfds.data();
+    constant_rows_dfdu_ = dfdu.data();
+  }
+
+  /// Rows of ∂f/∂s and ∂f/∂u that depend on (s, u): 3..11 (L/m, p_WB, θ). The others are
+  /// constant: zero in ∂f/∂s (d/dt v_com = Σf/m + g, d/dt q_j = v_j), 1/m on the forces (v_com
+  /// rows) and the identity on v_j (q_j rows) in ∂f/∂u.
+  static constexpr int kVaryingRowBegin = state_index::kAngularMomentum;
+  static constexpr int kVaryingRowCount =
+      state_index::kJointPositions - state_index::kAngularMomentum;
+
+  /// linearize() for a caller that passes the same Jacobian buffers again and again (an
+  /// integrator's): if @p dfds and @p dfdu are the buffers the last linearize() of this object
+  /// wrote (same storage), only f and the varying rows are written; their constant rows must
+  /// still hold what linearize() put there (the caller did not write them). Other buffers get
+  /// the full linearize(). Saves zeroing and refilling 2 × 24 × 24 entries per call.
+  void linearizeVaryingRows(const Eigen::Ref<const Eigen::VectorXd>& s,
+                            const Eigen::Ref<const Eigen::VectorXd>& u,
+                            Eigen::Ref<Eigen::VectorXd> f, Eigen::Ref<Eigen::MatrixXd> dfds,
+                            Eigen::Ref<Eigen::MatrixXd> dfdu) {
+    if (dfds.data() != constant_rows_dfds_ || dfdu.data() != constant_rows_dfdu_ ||
+        dfds.rows() != kStateDim || dfds.cols() != kStateDim || dfdu.rows() != kStateDim ||
+        dfdu.cols() != kInputDim || f.size() != kStateDim) {
+      linearize(s, u, f, dfds, dfdu);
+      return;
+    }
+    update(s, u, kDerivatives);
+    f = f_;
+    writeVaryingRows(dfds, dfdu);
   }
 
   /// Base twist [v_WB; ω_WB] (6, world frame, v_WB of the base origin) = A_b⁻¹ (h − A_j v_j),
@@ -341,6 +365,16 @@ class CentroidalDynamics {
   void reset() { cached_level_ = kNone; }
 
  private:
+  // Rows kVaryingRowBegin.. of ∂f/∂s and ∂f/∂u (after update(.., kDerivatives)).
+  void writeVaryingRows(Eigen::Ref<Eigen::MatrixXd>& dfds, Eigen::Ref<Eigen::MatrixXd>& dfdu) const {
+    dfds.block<3, kStateDim>(state_index::kAngularMomentum, 0) = dsL_ds_;
+    dfds.block<3, kStateDim>(state_index::kBasePosition, 0) = dvWB_ds_;
+    dfds.block<3, kStateDim>(state_index::kBaseOrientation, 0) = dthetadot_ds_;
+    dfdu.block<3, kInputDim>(state_index::kAngularMomentum, 0) = dsL_du_;
+    dfdu.block<3, kInputDim>(state_index::kBasePosition, 0) = dvWB_du_;
+    dfdu.block<3, kInputDim>(state_index::kBaseOrientation, 0) = dthetadot_du_;
+  }
+
   enum Level { kNone = 0, kValue = 1, kDerivatives = 2 };
 
   static void checkLeg(int leg) {
@@ -578,6 +612,9 @@ class CentroidalDynamics {
   CentroidalModelParameters params_;
   CentroidalModelKind kind_;
   double mass_ = 0.0;
+  // Storage of the Jacobians the last linearize() wrote (see linearizeVaryingRows()).
+  const double* constant_rows_dfds_ = nullptr;
+  const double* constant_rows_dfdu_ = nullptr;
   Eigen::Vector3d f_ext_ = Eigen::Vector3d::Zero();  // setExternalForce()
   Eigen::Vector3d base_first_moment_;      // m_base c_base (base frame)
   Eigen::Matrix3d base_inertia_origin_;    // base body's rotational inertia about O

@@ -54,14 +54,15 @@ namespace legged_nmpc {
 
 /// Rows of ∂f/∂s of the centroidal dynamics that can be non-zero: 3..11 (L/m, p_WB, θ).
 /// d/dt v_com = Σf/m + g depends on the inputs only and d/dt q_j = v_j (tested).
-inline constexpr int kCentroidalDfdsRowBegin = state_index::kAngularMomentum;
-inline constexpr int kCentroidalDfdsRowCount =
-    state_index::kJointPositions - state_index::kAngularMomentum;
+inline constexpr int kCentroidalDfdsRowBegin = CentroidalDynamics::kVaryingRowBegin;
+inline constexpr int kCentroidalDfdsRowCount = CentroidalDynamics::kVaryingRowCount;
 /// RK4 of the centroidal model, restricted to those rows.
 using CentroidalRk4 =
     Rk4Integrator<kStateDim, kInputDim, kCentroidalDfdsRowBegin, kCentroidalDfdsRowCount>;
 
-/// Adapts CentroidalDynamics to the pointer interface of Rk4Integrator.
+/// Adapts CentroidalDynamics to the pointer interface of Rk4Integrator. The integrator passes
+/// its own Jacobian buffers, which nothing else writes, so only their varying rows are
+/// rewritten after the first call (CentroidalDynamics::linearizeVaryingRows()).
 struct CentroidalRk4Adapter {
   CentroidalDynamics* dynamics;
   void flowMap(const StateVector& s, const InputVector& u, StateVector* f) {
@@ -69,7 +70,7 @@ struct CentroidalRk4Adapter {
   }
   void linearize(const StateVector& s, const InputVector& u, StateVector* f, StateMatrix* dfds,
                  StateInputMatrix* dfdu) {
-    dynamics->linearize(s, u, *f, *dfds, *dfdu);
+    dynamics->linearizeVaryingRows(s, u, *f, *dfds, *dfdu);
   }
 };
 
