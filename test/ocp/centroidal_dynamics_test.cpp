@@ -169,17 +169,17 @@ TEST_P(CentroidalDynamicsKinds, InterleavedPointsGiveFreshResults) {
   }
 }
 
-// linearizeVaryingRows() into the buffers of the last linearize() rewrites only rows 3..11 and
-// gives exactly what a full linearize() gives; into other buffers (dirty ones here) it falls
-// back to the full linearize(). The rows outside 3..11 are the constants its doc names.
+// linearizeVaryingRows() into buffers a linearize() has filled rewrites only rows 3..11 and
+// gives exactly what a full linearize() gives; rows outside 3..11 are the constants its doc
+// names, and they are left untouched (a marker written there survives).
 TEST_P(CentroidalDynamicsKinds, VaryingRowsLinearizationEqualsTheFullOne) {
   const AnymalC& r = robot();
   CentroidalDynamics dyn(r.model, r.legs, GetParam());
   CentroidalDynamics fresh(r.model, r.legs, GetParam());
   std::mt19937 rng(302);
   StateVector f, f_ref;
-  StateMatrix A, A_ref, A_other;
-  StateInputMatrix B, B_ref, B_other;
+  StateMatrix A, A_ref;
+  StateInputMatrix B, B_ref;
   dyn.linearize(randomState(r.model, rng), randomInput(rng), f, A, B);
   for (int trial = 0; trial < 4; ++trial) {
     const StateVector s = randomState(r.model, rng);
@@ -189,13 +189,11 @@ TEST_P(CentroidalDynamicsKinds, VaryingRowsLinearizationEqualsTheFullOne) {
     EXPECT_EQ(f, f_ref);
     EXPECT_EQ(A, A_ref);
     EXPECT_EQ(B, B_ref);
-    A_other.setConstant(7.0);
-    B_other.setConstant(7.0);
-    dyn.linearizeVaryingRows(s, u, f, A_other, B_other);  // not the remembered buffers
-    EXPECT_EQ(A_other, A_ref);
-    EXPECT_EQ(B_other, B_ref);
-    dyn.linearize(s, u, f, A, B);  // A, B are the remembered buffers again
   }
+  A(0, 0) = B(kStateDim - 1, 0) = 7.0;  // in constant rows
+  dyn.linearizeVaryingRows(randomState(r.model, rng), randomInput(rng), f, A, B);
+  EXPECT_EQ(A(0, 0), 7.0);
+  EXPECT_EQ(B(kStateDim - 1, 0), 7.0);
   constexpr int begin = CentroidalDynamics::kVaryingRowBegin;
   constexpr int end = begin + CentroidalDynamics::kVaryingRowCount;
   EXPECT_EQ(A_ref.topRows(begin).cwiseAbs().maxCoeff(), 0.0);

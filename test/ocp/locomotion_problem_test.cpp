@@ -120,6 +120,32 @@ TEST_P(LocomotionProblemTest, DfdsRowsOutsideRangeAreZero) {
   }
 }
 
+// RK4 through the adapter with the constant-rows flag (full Jacobians once, then only the
+// varying rows) gives exactly what it gives without the flag (full Jacobians at every stage).
+TEST_P(LocomotionProblemTest, Rk4WithTheConstantRowsFlagEqualsTheFullLinearization) {
+  const AnymalSetup& a = AnymalSetup::get();
+  LocomotionProblem problem(a.model, a.legs, task());
+  CentroidalDynamics dyn_flag(problem.dynamicsParameters(), GetParam());
+  CentroidalDynamics dyn_full(problem.dynamicsParameters(), GetParam());
+  CentroidalRk4 rk4_flag, rk4_full;
+  bool written = false;
+  std::mt19937 rng(8);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Point p = randomPoint(problem, rng);
+    StateVector next_flag, next_full;
+    StateMatrix A_flag, A_full;
+    StateInputMatrix B_flag, B_full;
+    CentroidalRk4Adapter with_flag{&dyn_flag, &written};
+    CentroidalRk4Adapter without{&dyn_full};
+    rk4_flag.stepWithSensitivities(with_flag, p.x, p.u, 0.015, &next_flag, &A_flag, &B_flag);
+    rk4_full.stepWithSensitivities(without, p.x, p.u, 0.015, &next_full, &A_full, &B_full);
+    EXPECT_TRUE(written);
+    EXPECT_EQ(next_flag, next_full);
+    EXPECT_EQ(A_flag, A_full);
+    EXPECT_EQ(B_flag, B_full);
+  }
+}
+
 // Every derivative of approximateStage against central finite differences.
 TEST_P(LocomotionProblemTest, StageDerivativesMatchFiniteDifferences) {
   const AnymalSetup& a = AnymalSetup::get();

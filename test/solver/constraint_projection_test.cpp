@@ -124,6 +124,35 @@ TEST(ConstraintProjection, MixedSelectionAndGeneralRowsAreProjectedExactly) {
   EXPECT_EQ(projection.projected(0).nG, 3);  // inputs 0, 4, 7; inputs 1, 3, 6 stay free
 }
 
+// A selection row with C = 0 before one with C != 0 (Khat's first row is exactly zero, the second
+// is not: 0 < khat_zero_rows < ns), general rows touching both selected inputs, on a stage
+// whose state is smaller than the next one's (the scratch's leading dimensions exceed nx).
+TEST(ConstraintProjection, ZeroAndNonZeroSelectionRowsWithGeneralRowsAreProjectedExactly) {
+  std::mt19937 rng(18);
+  LqDimensions dims;
+  dims.nx = {4, 6};
+  dims.nu = {8};
+  dims.nc_max = {6};
+  LqProblem problem(dims);
+  fillRandomLqProblem({0}, rng, &problem);
+  LqStage& st = problem.stage(0);
+  st.setNumConstraints(5);
+  st.C() = randomGaussianMatrix(5, 4, rng);
+  st.C().row(0).setZero();
+  st.D().setZero();
+  st.D()(0, 2) = 1.0;                                   // selection of input 2, C row zero
+  st.D()(1, 5) = -2.0;                                  // selection of input 5, C row non-zero
+  st.D().row(2) << 0.5, 0, 1.5, 0, -2.0, 0.3, 0, 0;      // general: inputs 2 and 5 too
+  st.D().row(3) << 0, 0, 2.0, 0, 1.0, -1.0, 0, 0;        // general
+  st.D().row(4) << 0.2, 0, 0, 0, 1.0, 0, 0, 0.7;         // general
+  st.e() = randomGaussianMatrix(5, 1, rng);
+  expectProjectionReproducesStage(problem, rng);
+  ConstraintProjection projection(problem.dimensions());
+  ASSERT_EQ(projection.project(problem), QpStatus::kSuccess);
+  EXPECT_EQ(projection.projected(0).ns, 2);
+  EXPECT_EQ(projection.projected(0).khat_zero_rows, 1);
+}
+
 TEST(ConstraintProjection, ReportsRankDeficiencyAndOverdeterminedStages) {
   std::mt19937 rng(14);
   LqProblem problem(LqDimensions::uniform(3, 4, 3, 4));

@@ -23,8 +23,8 @@ Eigen::MatrixXd randomMatrix(int rows, int cols, std::mt19937& rng) {
 }
 
 // C = C0 op X Y^T on blocks of larger matrices (leading dimensions != rows), every tile path
-// (12-, 8-, 4- and 1-row tiles; 1..4-column blocks), against Eigen; entries outside the written part
-// must be untouched.
+// (12-, 8-, 4- and 1-row tiles; 1..4-column blocks), against Eigen; entries outside the written
+// part must be untouched.
 // kR = kNT: C op X Y^T with Y stored n x k; kNN: C op X B with B stored k x n.
 template <Part kPart, Op kOp, Right kR = Right::kNT>
 void checkAgainstEigen(int m, int n, int k, std::mt19937& rng) {
@@ -60,7 +60,7 @@ void checkAgainstEigen(int m, int n, int k, std::mt19937& rng) {
 
 TEST(SmallKernels, GemmNtMatchesEigenForAllTileShapes) {
   std::mt19937 rng(7);
-  for (int m = 1; m <= 29; m += 1) {  // 12 + 12 + 4 + 1: every combination of tiles
+  for (int m = 1; m <= 29; m += 1) {  // up to 12 + 12 + 4 + 1 rows: 12-, 8- (m = 20..23), 4-row tiles, tails
     for (int n : {1, 2, 3, 4, 5, 7, 9}) {
       for (int k : {0, 1, 3, 10}) {
         checkAgainstEigen<Part::kFull, Op::kAssign>(m, n, k, rng);
@@ -159,16 +159,42 @@ TEST(SmallKernels, CholeskyPanelRejectsIndefiniteAndNonFinitePivots) {
   EXPECT_FALSE(kernels::choleskyPanel(3, 2, A.data(), 3));
 }
 
+// X L = B solved for X; the triangle above L's diagonal holds NaN (the Riccati's panel has
+// other values there), so reading it would show; rows of the storage below X stay untouched.
 TEST(SmallKernels, SolveRightLowerInvertsTheProduct) {
   std::mt19937 rng(11);
   for (int m : {1, 2, 3, 4, 5, 7, 8, 9, 10, 13}) {  // 1..4-column blocks, 1..4 of them
     Eigen::MatrixXd L = randomMatrix(m, m, rng).triangularView<Eigen::Lower>();
     L.diagonal().array() = L.diagonal().array().abs() + 1.0;
     const Eigen::MatrixXd X = randomMatrix(13, m, rng);
-    Eigen::MatrixXd B = X * L;
-    kernels::solveRightLower(13, m, L.data(), m, B.data(), 13);
-    EXPECT_LT((B - X).cwiseAbs().maxCoeff(), 1e-12) << "m " << m;
+    Eigen::MatrixXd storage = randomMatrix(16, m, rng);  // leading dimension 16
+    storage.topRows(13) = X * L;
+    const Eigen::MatrixXd below = storage.bottomRows(3);
+    L.triangularView<Eigen::StrictlyUpper>().setConstant(std::nan(""));
+    kernels::solveRightLower(13, m, L.data(), m, storage.data(), 16);
+    EXPECT_LT((storage.topRows(13) - X).cwiseAbs().maxCoeff(), 1e-12) << "m " << m;
+    EXPECT_EQ(storage.bottomRows(3), below);
   }
+}
+
+// The Riccati's layout: L and X in one panel [L; X] (X = Z^T below L, the same leading
+// dimension), solved in place.
+TEST(SmallKernels, SolveRightLowerInAPanelBelowItsFactor) {
+  std::mt19937 rng(15);
+  const int m = 10, rows = 24;
+  Eigen::MatrixXd L = randomMatrix(m, m, rng).triangularView<Eigen::Lower>();
+  L.diagonal().array() = L.diagonal().array().abs() + 1.0;
+  const Eigen::MatrixXd X = randomMatrix(rows, m, rng);
+  Eigen::MatrixXd panel(m + rows + 4, m);  // leading dimension m + rows + 4
+  panel.setConstant(3.0);
+  panel.topRows(m) = L;
+  panel.topRows(m).triangularView<Eigen::StrictlyUpper>().setConstant(std::nan(""));
+  panel.middleRows(m, rows) = X * L;
+  kernels::solveRightLower(rows, m, panel.data(), static_cast<int>(panel.outerStride()),
+                           panel.data() + m, static_cast<int>(panel.outerStride()));
+  EXPECT_LT((panel.middleRows(m, rows) - X).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(Eigen::MatrixXd(panel.topRows(m).triangularView<Eigen::Lower>()), L);
+  EXPECT_TRUE((panel.bottomRows(4).array() == 3.0).all());
 }
 
 TEST(SmallKernels, SolveRightUpperInvertsTheProduct) {
@@ -179,8 +205,11 @@ TEST(SmallKernels, SolveRightUpperInvertsTheProduct) {
     const Eigen::MatrixXd X = randomMatrix(13, m, rng);
     Eigen::MatrixXd storage = randomMatrix(16, m, rng);  // leading dimension 16
     storage.topRows(13) = X * U;
+    const Eigen::MatrixXd below = storage.bottomRows(3);
+    U.triangularView<Eigen::StrictlyLower>().setConstant(std::nan(""));
     kernels::solveRightUpper(13, m, U.data(), m, storage.data(), 16);
     EXPECT_LT((storage.topRows(13) - X).cwiseAbs().maxCoeff(), 1e-12) << "m " << m;
+    EXPECT_EQ(storage.bottomRows(3), below);
   }
 }
 

@@ -218,8 +218,6 @@ class CentroidalDynamics {
                                        input_index::kJointVelocities)
         .setIdentity();
     writeVaryingRows(dfds, dfdu);
-    constant_rows_dfds_ = dfds.data();
-    constant_rows_dfdu_ = dfdu.data();
   }
 
   /// Rows of ∂f/∂s and ∂f/∂u that depend on (s, u): 3..11 (L/m, p_WB, θ). The others are
@@ -230,20 +228,18 @@ class CentroidalDynamics {
       state_index::kJointPositions - state_index::kAngularMomentum;
 
   /// linearize() for a caller that passes the same Jacobian buffers again and again (an
-  /// integrator's): if @p dfds and @p dfdu are the buffers the last linearize() of this object
-  /// wrote (same storage), only f and the varying rows are written; their constant rows must
-  /// still hold what linearize() put there (the caller did not write them). Other buffers get
-  /// the full linearize(). Saves zeroing and refilling 2 × 24 × 24 entries per call.
+  /// integrator's): writes f and only the varying rows of @p dfds and @p dfdu. Their other rows
+  /// must already hold the constants linearize() writes there (an earlier linearize() into the
+  /// same storage by this object, or by one with the same mass, that nothing has overwritten
+  /// since); the caller keeps track of that (CentroidalRk4Adapter). Saves zeroing and refilling
+  /// 2 × 24 × 24 entries per call.
   void linearizeVaryingRows(const Eigen::Ref<const Eigen::VectorXd>& s,
                             const Eigen::Ref<const Eigen::VectorXd>& u,
                             Eigen::Ref<Eigen::VectorXd> f, Eigen::Ref<Eigen::MatrixXd> dfds,
                             Eigen::Ref<Eigen::MatrixXd> dfdu) {
-    if (dfds.data() != constant_rows_dfds_ || dfdu.data() != constant_rows_dfdu_ ||
-        dfds.rows() != kStateDim || dfds.cols() != kStateDim || dfdu.rows() != kStateDim ||
-        dfdu.cols() != kInputDim || f.size() != kStateDim) {
-      linearize(s, u, f, dfds, dfdu);
-      return;
-    }
+    checkSize("f", f.size(), kStateDim);
+    checkShape("dfds", dfds.rows(), dfds.cols(), kStateDim, kStateDim);
+    checkShape("dfdu", dfdu.rows(), dfdu.cols(), kStateDim, kInputDim);
     update(s, u, kDerivatives);
     f = f_;
     writeVaryingRows(dfds, dfdu);
@@ -366,7 +362,8 @@ class CentroidalDynamics {
 
  private:
   // Rows kVaryingRowBegin.. of ∂f/∂s and ∂f/∂u (after update(.., kDerivatives)).
-  void writeVaryingRows(Eigen::Ref<Eigen::MatrixXd>& dfds, Eigen::Ref<Eigen::MatrixXd>& dfdu) const {
+  void writeVaryingRows(Eigen::Ref<Eigen::MatrixXd>& dfds,
+                        Eigen::Ref<Eigen::MatrixXd>& dfdu) const {
     dfds.block<3, kStateDim>(state_index::kAngularMomentum, 0) = dsL_ds_;
     dfds.block<3, kStateDim>(state_index::kBasePosition, 0) = dvWB_ds_;
     dfds.block<3, kStateDim>(state_index::kBaseOrientation, 0) = dthetadot_ds_;
@@ -612,9 +609,6 @@ class CentroidalDynamics {
   CentroidalModelParameters params_;
   CentroidalModelKind kind_;
   double mass_ = 0.0;
-  // Storage of the Jacobians the last linearize() wrote (see linearizeVaryingRows()).
-  const double* constant_rows_dfds_ = nullptr;
-  const double* constant_rows_dfdu_ = nullptr;
   Eigen::Vector3d f_ext_ = Eigen::Vector3d::Zero();  // setExternalForce()
   Eigen::Vector3d base_first_moment_;      // m_base c_base (base frame)
   Eigen::Matrix3d base_inertia_origin_;    // base body's rotational inertia about O

@@ -61,16 +61,25 @@ using CentroidalRk4 =
     Rk4Integrator<kStateDim, kInputDim, kCentroidalDfdsRowBegin, kCentroidalDfdsRowCount>;
 
 /// Adapts CentroidalDynamics to the pointer interface of Rk4Integrator. The integrator passes
-/// its own Jacobian buffers, which nothing else writes, so only their varying rows are
-/// rewritten after the first call (CentroidalDynamics::linearizeVaryingRows()).
+/// its own Jacobian buffers, which only the dynamics writes: with @p constant_rows_written (a
+/// flag that lives as long as that integrator and is used with this dynamics object only, e.g.
+/// both in one LocomotionWorkspace) the first call writes the Jacobians in full and sets it,
+/// later calls rewrite only their varying rows (CentroidalDynamics::linearizeVaryingRows()).
+/// Without a flag every call writes them in full.
 struct CentroidalRk4Adapter {
   CentroidalDynamics* dynamics;
+  bool* constant_rows_written = nullptr;
   void flowMap(const StateVector& s, const InputVector& u, StateVector* f) {
     *f = dynamics->flowMap(s, u);
   }
   void linearize(const StateVector& s, const InputVector& u, StateVector* f, StateMatrix* dfds,
                  StateInputMatrix* dfdu) {
-    dynamics->linearizeVaryingRows(s, u, *f, *dfds, *dfdu);
+    if (constant_rows_written != nullptr && *constant_rows_written) {
+      dynamics->linearizeVaryingRows(s, u, *f, *dfds, *dfdu);
+      return;
+    }
+    dynamics->linearize(s, u, *f, *dfds, *dfdu);
+    if (constant_rows_written != nullptr) *constant_rows_written = true;
   }
 };
 
@@ -82,6 +91,7 @@ class LocomotionWorkspace : public ShootingWorkspace {
 
   CentroidalDynamics dynamics;             ///< this thread's dynamics (owns its cache)
   CentroidalRk4 rk4;                       ///< this thread's integrator
+  bool rk4_constant_rows_written = false;  ///< rk4's Jacobian buffers hold dynamics' constants
   StateVector s, s_next, s_pred;
   InputVector u;
   FootConstraints::Residual h;
@@ -240,7 +250,7 @@ class LocomotionProblem : public ShootingProblem {
     FootConstraints::linearize(ws.dynamics, ws.s, ws.u, contacts, swing_ref_[k],
                                settings_.swing.position_error_gain, stage->C(), stage->D(),
                                stage->e(), &ws.v, &ws.dv_ds, &ws.dv_du, &ws.dp_ds);
-    CentroidalRk4Adapter adapter{&ws.dynamics};
+    CentroidalRk4Adapter adapter{&ws.dynamics, &ws.rk4_constant_rows_written};
     // Straight into the stage's storage (24 x 24 each, sized by the LqProblem).
     Eigen::Map<StateMatrix> A(stage->A.data());
     Eigen::Map<StateInputMatrix> B(stage->B.data());

@@ -39,8 +39,8 @@
 ///
 /// The projected stage is stored in the layout the Riccati recursion wants: BAt = [B~ A~]^T
 /// ((m + nx) x nx_{k+1}: the left factor of its products, with contiguous columns, so the
-/// serial backward pass does not transpose it), the Hessian H = [R~ S~; S~^T Q~] ((m + nx) x (m + nx), lower triangle
-/// valid) and the gradient h = [r~; q~]. Stages without equalities are copied into the same
+/// serial backward pass does not transpose it), the Hessian H = [R~ S~; S~^T Q~]
+/// ((m + nx) x (m + nx), lower triangle valid) and the gradient h = [r~; q~]. Stages without equalities are copied into the same
 /// layout, so the recursion has one code path.
 ///
 /// Non-finite data is not searched for here (that would cost as much as a tenth of the

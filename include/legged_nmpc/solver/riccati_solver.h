@@ -3,7 +3,8 @@
 /// Structured LQ solver: equality projection (constraint_projection.h) + Riccati recursion on the
 /// projected, unconstrained problem + back-substitution (paper §4.1.5, replacing HPIPM §4.1.6).
 ///
-/// Backward pass, per stage k = N-1..0, on the projected stage (BA = [B~ A~], H, h):
+/// Backward pass, per stage k = N-1..0, on the projected stage (BA = [B~ A~], stored as BA^T,
+/// H, h):
 ///     W   = H + BA^T P_{k+1} BA                  ((m + nx) x (m + nx), lower triangle)
 ///     w   = h + BA^T (P_{k+1} b~ + p_{k+1})
 ///     W_uu = L L^T                                (Cholesky of the input Hessian, m x m)
@@ -12,8 +13,8 @@
 ///     P_k = W_xx - Z^T Z,  p_k = w_x - Z^T z
 ///     c_k = c_{k+1} + c~_k + 1/2 b~^T P_{k+1} b~ + p_{k+1}^T b~ - 1/2 z^T z
 /// W is formed in two parts, its first m columns [W_uu; W_xu] in the stage's factor panel and
-/// W_xx straight into P_k; the panel keeps L and, in place of Z^T once P_k is done, K~^T (the
-/// back-substitution transposes it only when gains are asked for).
+/// W_xx straight into P_k; the panel keeps L and, in place of Z^T once P_k is done,
+/// -K~^T = Z^T L^-1 (the back-substitution transposes it only when gains are asked for).
 /// Forward pass: dx_0 = dx0, du~_k = K~ dx_k + k~, dx_{k+1} = A~ dx_k + B~ du~_k + b~.
 /// Back-substitution: du_k = Qu [Khat dx_k + khat; du~_k], gains in the original input space
 /// K_k = Qu [Khat; K~] = P K~ + K_proj, lambda_k = P_k dx_k + p_k, and the equality multipliers
@@ -214,8 +215,8 @@ class RiccatiSolver {
 
   /// Phase 3 (after riccatiRecursion): inputs, gains and feedforward in the original input
   /// space, costates and equality multipliers. Split for callers that recover in their own
-  /// parallel loop: recoverStage(k, scratch) after recoverCostate(k + 1) (and, for k = 0,
-  /// recoverCostate(0)), concurrently over distinct k with one RecoveryScratch per thread from
+  /// parallel loop: recoverStage(k, scratch) after forwardStage(k) and recoverCostate(k + 1)
+  /// (and, for k = 0, recoverCostate(0)), concurrently over distinct k with one RecoveryScratch per thread from
   /// makeRecoveryScratch(); e.g. all costates first, then all stages.
   QpStatus recoverSolution(const LqProblem& problem, LqSolution* solution) {
     const int n_stages = dims_.horizon();
@@ -250,8 +251,8 @@ class RiccatiSolver {
     sol.lambda[k].noalias() += sol.P[k] * sol.dx[k];
   }
 
-  /// Input, gains (if enabled) and equality multipliers of stage @p k (needs the costate of
-  /// k + 1); kNumericalFailure if any of them, or the costate k + 1 (and 0, for k = 0), is not
+  /// Input, gains (if enabled) and equality multipliers of stage @p k (needs du~_k, which
+  /// forwardStage(k) stores, and the costate of k + 1); kNumericalFailure if any of them, or the costate k + 1 (and 0, for k = 0), is not
   /// finite. Reads no other costate. Allocation-free.
   QpStatus recoverStage(const LqProblem& problem, int k, LqSolution* solution,
                         RecoveryScratch& ws) const {
@@ -332,7 +333,7 @@ class RiccatiSolver {
     RecoveryScratch recovery;  // of the serial recoverSolution()
   };
   // What the backward pass keeps of stage k: the Cholesky factor L of the input Hessian and
-  // the gains of the rotated problem, K~ as its transpose (the forward pass's product reads
+  // the gains of the rotated problem, K~ as -K~^T (the forward pass's product reads
   // its columns; the back-substitution transposes it, on whichever thread recovers the stage,
   // only when gains are asked for).
   struct Factor {
@@ -399,8 +400,7 @@ class RiccatiSolver {
       p = w.tail(nx);
       p.noalias() -= Zt * z;
       c -= 0.5 * z.squaredNorm();
-      // The gains, K~^T = -Z^T L^-1 (in place of Z^T, which is no longer needed) and
-      // k~ = -L^-T z.
+      // The gains: -K~^T = Z^T L^-1 in place of Z^T (no longer needed) and k~ = -L^-T z.
       kernels::solveRightLower(nx, m, f.LZ.data(), ld(f.LZ), f.LZ.data() + m, ld(f.LZ));
       auto kt = f.k.head(m);
       kt = -z;

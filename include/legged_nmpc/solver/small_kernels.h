@@ -241,8 +241,9 @@ inline void gemmNN(int m, int n, int k, const double* x, int ldx, const double* 
 /// dimension lda), in place and left-looking by blocks of 4 columns: on success the lower
 /// triangle of the leading block holds L (A_11 = L L^T) and the rows below hold A_21 L^-T, i.e.
 /// the panel holds the first m columns of the Cholesky factor of any symmetric matrix whose first
-/// m columns are A. Only the lower triangle of the leading block is read (the entries above the
-/// diagonal of its 4 x 4 diagonal blocks are overwritten). Each block column is first updated
+/// m columns are A. The result depends only on the lower triangle of the leading block (the
+/// entries above the diagonal of its 4 x 4 diagonal blocks go into the block updates and are
+/// overwritten with values nothing reads). Each block column is first updated
 /// by all the columns before it in one register-blocked product (instead of one thin product
 /// per column), then factored column by column. Returns false (A partly overwritten) at the first
 /// pivot that is not positive and finite.

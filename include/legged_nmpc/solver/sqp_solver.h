@@ -314,9 +314,9 @@ class SqpSolver {
   //    finish together for K = N (1 + r)(T - 1) / T.
   //  - Forward pass and back-substitution: the last thread (whose cache holds the gains) runs
   //    the forward pass and publishes its progress in forward_progress_; the other threads
-  //    recover stages from 0 up right behind it (unit k needs dx_k and dx_{k+1}), and the last
-  //    thread, once through, recovers from N - 1 down. A unit is claimed by exchanging its flag
-  //    in claimed_; each side stops at the first unit the other side has claimed.
+  //    recover stages from 0 up right behind it (unit k needs du~_k, dx_k and dx_{k+1}), and
+  //    the last thread, once through, recovers from N - 1 down. A unit is claimed by exchanging
+  //    its flag in claimed_; each side stops at the first unit the other side has claimed.
   // Which thread computes what changes no result (per-stage work into per-stage slots, fixed
   // order of the recursions and of the merit sums), so results are bit-identical for any thread
   // count. Returns false if a node's approximation failed or the merit is not finite; otherwise
