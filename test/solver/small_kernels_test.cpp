@@ -159,22 +159,38 @@ TEST(SmallKernels, CholeskyPanelRejectsIndefiniteAndNonFinitePivots) {
   EXPECT_FALSE(kernels::choleskyPanel(3, 2, A.data(), 3));
 }
 
-// X L = B solved for X; the triangle above L's diagonal holds NaN (the Riccati's panel has
-// other values there), so reading it would show; rows of the storage below X stay untouched.
-TEST(SmallKernels, SolveRightLowerInvertsTheProduct) {
-  std::mt19937 rng(11);
-  for (int m : {1, 2, 3, 4, 5, 7, 8, 9, 10, 13}) {  // 1..4-column blocks, 1..4 of them
-    Eigen::MatrixXd L = randomMatrix(m, m, rng).triangularView<Eigen::Lower>();
-    L.diagonal().array() = L.diagonal().array().abs() + 1.0;
+// X T = B solved for X with T lower (solveRightLower) or upper (solveRightUpper) triangular; the
+// other triangle holds NaN (the Riccati's panel has other values there), so reading it would
+// show; rows of the storage below X stay untouched. 1..4-column blocks, 1..4 of them.
+template <int kUpLo>
+void checkRightSolve(std::mt19937& rng) {
+  constexpr int kOther = kUpLo == Eigen::Lower ? Eigen::StrictlyUpper : Eigen::StrictlyLower;
+  for (int m : {1, 2, 3, 4, 5, 7, 8, 9, 10, 13}) {
+    Eigen::MatrixXd T = randomMatrix(m, m, rng).triangularView<kUpLo>();
+    T.diagonal().array() = T.diagonal().array().abs() + 1.0;
     const Eigen::MatrixXd X = randomMatrix(13, m, rng);
     Eigen::MatrixXd storage = randomMatrix(16, m, rng);  // leading dimension 16
-    storage.topRows(13) = X * L;
+    storage.topRows(13) = X * T;
     const Eigen::MatrixXd below = storage.bottomRows(3);
-    L.triangularView<Eigen::StrictlyUpper>().setConstant(std::nan(""));
-    kernels::solveRightLower(13, m, L.data(), m, storage.data(), 16);
+    T.triangularView<kOther>().setConstant(std::nan(""));
+    if (kUpLo == Eigen::Lower) {
+      kernels::solveRightLower(13, m, T.data(), m, storage.data(), 16);
+    } else {
+      kernels::solveRightUpper(13, m, T.data(), m, storage.data(), 16);
+    }
     EXPECT_LT((storage.topRows(13) - X).cwiseAbs().maxCoeff(), 1e-12) << "m " << m;
     EXPECT_EQ(storage.bottomRows(3), below);
   }
+}
+
+TEST(SmallKernels, SolveRightLowerInvertsTheProduct) {
+  std::mt19937 rng(11);
+  checkRightSolve<Eigen::Lower>(rng);
+}
+
+TEST(SmallKernels, SolveRightUpperInvertsTheProduct) {
+  std::mt19937 rng(14);
+  checkRightSolve<Eigen::Upper>(rng);
 }
 
 // The Riccati's layout: L and X in one panel [L; X] (X = Z^T below L, the same leading
@@ -195,22 +211,6 @@ TEST(SmallKernels, SolveRightLowerInAPanelBelowItsFactor) {
   EXPECT_LT((panel.middleRows(m, rows) - X).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_EQ(Eigen::MatrixXd(panel.topRows(m).triangularView<Eigen::Lower>()), L);
   EXPECT_TRUE((panel.bottomRows(4).array() == 3.0).all());
-}
-
-TEST(SmallKernels, SolveRightUpperInvertsTheProduct) {
-  std::mt19937 rng(14);
-  for (int m : {1, 2, 3, 4, 5, 7, 8, 9, 10, 13}) {
-    Eigen::MatrixXd U = randomMatrix(m, m, rng).triangularView<Eigen::Upper>();
-    U.diagonal().array() = U.diagonal().array().abs() + 1.0;
-    const Eigen::MatrixXd X = randomMatrix(13, m, rng);
-    Eigen::MatrixXd storage = randomMatrix(16, m, rng);  // leading dimension 16
-    storage.topRows(13) = X * U;
-    const Eigen::MatrixXd below = storage.bottomRows(3);
-    U.triangularView<Eigen::StrictlyLower>().setConstant(std::nan(""));
-    kernels::solveRightUpper(13, m, U.data(), m, storage.data(), 16);
-    EXPECT_LT((storage.topRows(13) - X).cwiseAbs().maxCoeff(), 1e-12) << "m " << m;
-    EXPECT_EQ(storage.bottomRows(3), below);
-  }
 }
 
 }  // namespace
