@@ -477,6 +477,11 @@ TEST(SqpSolverInputs, FailingApproximationIsANumericalFailureWithTheLastIterate)
         EXPECT_TRUE(allFinite(r));
         EXPECT_GT(maxDifference(r.x, xg), 0.1);  // the first step was taken
         EXPECT_EQ(r.cost, r.statistics[0].cost_after);
+        // The failed approximation overwrote part of the first QP's data: no gains or
+        // multipliers from it (they would mix two linearizations).
+        for (const auto& K : r.K) EXPECT_EQ(K.cwiseAbs().maxCoeff(), 0.0);
+        for (const auto& l : r.lambda) EXPECT_EQ(l.cwiseAbs().maxCoeff(), 0.0);
+        for (const auto& v : r.nu) EXPECT_EQ(v.size() ? v.cwiseAbs().maxCoeff() : 0.0, 0.0);
       }
     }
   }

@@ -93,11 +93,12 @@ struct SqpResult {
   /// N feedback gains (nu x nx) in the original input space from the last QP of the
   /// solve: u(x) = u_k + K_k (x − x_k). They belong to the linearization at the iterate before
   /// the last step (after convergence that step is below delta_tol). Zero if
-  /// use_feedback_policy is false, or if that QP failed or none was solved.
+  /// use_feedback_policy is false, if that QP failed or none was solved, or if a later LQ
+  /// approximation failed (kNumericalFailure; it overwrote part of that QP's data).
   std::vector<Eigen::MatrixXd> K;
   /// N+1 costates λ_k (nx) of the last QP (convention of lq_solution.h: the multiplier of
-  /// x_{k+1} = F_k(x_k, u_k) is λ_{k+1}, of x_0 = x̂ it is λ_0). Zero if the last QP failed or
-  /// none was solved.
+  /// x_{k+1} = F_k(x_k, u_k) is λ_{k+1}, of x_0 = x̂ it is λ_0). Zero if the last QP failed,
+  /// none was solved, or a later LQ approximation failed.
   std::vector<Eigen::VectorXd> lambda;
   /// N equality multipliers ν_k of the last QP, each of size nc_max; the first nc[k] are active.
   std::vector<Eigen::VectorXd> nu;

@@ -169,7 +169,10 @@ class SqpSolver {
       const bool approximated = approximateAndSolveQp(t0, &merit, &qp, &stats);
       const auto t3 = Clock::now();
       if (!approximated) {
+        // The failed section has overwritten part of the last QP's LQ data and factors: no
+        // gains or multipliers can be recovered from them (finish() zeroes them).
         status = SqpStatus::kNumericalFailure;
+        last_qp = QpStatus::kNumericalFailure;
         break;
       }
       stats.cost = merit.cost;
