@@ -133,21 +133,28 @@ void benchAutoDiffReference(benchmark::State& state, CentroidalModelKind kind) {
 }
 
 /// One RK4 interval (dt = 0.015 s) with its exact sensitivities A, B: 4 linearize() calls and
-/// the chain-rule products of rk4.h, i.e. the dynamics part of one node of the LQ approximation.
+/// the chain-rule products of rk4.h, i.e. the dynamics part of one node of the LQ approximation,
+/// set up as the LQ approximation does it (LocomotionWorkspace): one integrator per dynamics
+/// object, with the flag that lets later calls rewrite only the varying Jacobian rows.
 void benchRk4Sensitivities(benchmark::State& state, CentroidalModelKind kind) {
+  struct Integrator {
+    CentroidalRk4 rk4;
+    bool constant_rows_written = false;
+    StateVector s_next;
+    StateMatrix A;
+    StateInputMatrix B;
+  };
+  static Integrator integrators[2];
+  Integrator& in = integrators[kind == CentroidalModelKind::kSingleRigidBody ? 0 : 1];
   const CentroidalFixture& fx = fixture();
-  CentroidalDynamics& dyn = dynamics(kind);
-  CentroidalRk4Adapter adapter{&dyn};
-  static CentroidalRk4 rk4;
-  static StateVector s_next;
-  static StateMatrix A;
-  static StateInputMatrix B;
+  CentroidalRk4Adapter adapter{&dynamics(kind), &in.constant_rows_written};
   static std::size_t i = 0;
   for (auto _ : state) {
     i = (i + 1) % fx.states.size();
-    rk4.stepWithSensitivities(adapter, fx.states[i], fx.inputs[i], 0.015, &s_next, &A, &B);
-    benchmark::DoNotOptimize(A.data());
-    benchmark::DoNotOptimize(B.data());
+    in.rk4.stepWithSensitivities(adapter, fx.states[i], fx.inputs[i], 0.015, &in.s_next, &in.A,
+                                 &in.B);
+    benchmark::DoNotOptimize(in.A.data());
+    benchmark::DoNotOptimize(in.B.data());
   }
 }
 
