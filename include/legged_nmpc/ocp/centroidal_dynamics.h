@@ -203,13 +203,13 @@ class CentroidalDynamics {
   void linearize(const Eigen::Ref<const Eigen::VectorXd>& s,
                  const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::Ref<Eigen::VectorXd> f,
                  Eigen::Ref<Eigen::MatrixXd> dfds, Eigen::Ref<Eigen::MatrixXd> dfdu) {
-    checkSize("f", f.size(), kStateDim);
-    checkShape("dfds", dfds.rows(), dfds.cols(), kStateDim, kStateDim);
-    checkShape("dfdu", dfdu.rows(), dfdu.cols(), kStateDim, kInputDim);
-    update(s, u, kDerivatives);
-    f = f_;
-    dfds.setZero();
-    dfdu.setZero();
+    linearizeVaryingRows(s, u, f, dfds, dfdu);
+    // The constant rows, outside kVaryingRowBegin .. kVaryingRowBegin + kVaryingRowCount.
+    constexpr int kEnd = kVaryingRowBegin + kVaryingRowCount;
+    dfds.topRows(kVaryingRowBegin).setZero();
+    dfds.bottomRows(kStateDim - kEnd).setZero();
+    dfdu.topRows(kVaryingRowBegin).setZero();
+    dfdu.bottomRows(kStateDim - kEnd).setZero();
     for (int leg = 0; leg < kNumLegs; ++leg) {
       dfdu.block<3, 3>(state_index::kComVelocity, input_index::contactForce(leg)).diagonal()
           .setConstant(1.0 / mass_);
@@ -217,7 +217,6 @@ class CentroidalDynamics {
     dfdu.block<kNumJoints, kNumJoints>(state_index::kJointPositions,
                                        input_index::kJointVelocities)
         .setIdentity();
-    writeVaryingRows(dfds, dfdu);
   }
 
   /// Rows of ∂f/∂s and ∂f/∂u that depend on (s, u): 3..11 (L/m, p_WB, θ). The others are
@@ -294,12 +293,8 @@ class CentroidalDynamics {
     const Eigen::Vector3d theta = s.segment<3>(state_index::kBaseOrientation);
     LegChainData& d = scratch_[0];
     legChainKinematics(params_.legs[leg], s.segment<3>(state_index::jointPositions(leg)), &d);
-    const Eigen::Matrix3d R = rotationMatrixZyx(theta);
-    dp_ds.setZero();
-    dp_ds.block<3, 3>(0, state_index::kBasePosition).setIdentity();
-    dp_ds.block<3, 3>(0, state_index::kBaseOrientation) =
-        rotatedVectorJacobianZyx(R * d.p_BF, angularVelocityMapWorldZyx(theta));
-    dp_ds.block<3, 3>(0, state_index::jointPositions(leg)) = R * d.J_BF;
+    writeFootPositionJacobian(rotationMatrixZyx(theta), angularVelocityMapWorldZyx(theta), d,
+                              leg, dp_ds);
   }
 
   /// footPosition(s, leg) and footPositionJacobian(s, leg) through the (s, u) cache: no leg
@@ -317,12 +312,7 @@ class CentroidalDynamics {
     checkLeg(leg);
     checkShape("dp_ds", dp_ds.rows(), dp_ds.cols(), 3, kStateDim);
     update(s, u, kValue);
-    const LegChainData& d = legs_[leg];
-    dp_ds.setZero();
-    dp_ds.block<3, 3>(0, state_index::kBasePosition).setIdentity();
-    dp_ds.block<3, 3>(0, state_index::kBaseOrientation) =
-        rotatedVectorJacobianZyx(R_WB_ * d.p_BF, E_W_);
-    dp_ds.block<3, 3>(0, state_index::jointPositions(leg)) = R_WB_ * d.J_BF;
+    writeFootPositionJacobian(R_WB_, E_W_, legs_[leg], leg, dp_ds);
   }
 
   /// Foot velocity v_WF of @p leg (3, m/s, world) = J_WF(q) [v_WB; ω_WB; v_j] with the base
@@ -361,6 +351,17 @@ class CentroidalDynamics {
   void reset() { cached_level_ = kNone; }
 
  private:
+  // ∂p_WF/∂s of one leg from the base rotation R, the map E_W of θ and the leg's kinematics.
+  static void writeFootPositionJacobian(const Eigen::Matrix3d& R, const Eigen::Matrix3d& E_W,
+                                        const LegChainData& d, int leg,
+                                        Eigen::Ref<Eigen::MatrixXd>& dp_ds) {
+    dp_ds.setZero();
+    dp_ds.block<3, 3>(0, state_index::kBasePosition).setIdentity();
+    dp_ds.block<3, 3>(0, state_index::kBaseOrientation) =
+        rotatedVectorJacobianZyx(R * d.p_BF, E_W);
+    dp_ds.block<3, 3>(0, state_index::jointPositions(leg)) = R * d.J_BF;
+  }
+
   // Rows kVaryingRowBegin.. of ∂f/∂s and ∂f/∂u (after update(.., kDerivatives)).
   void writeVaryingRows(Eigen::Ref<Eigen::MatrixXd>& dfds,
                         Eigen::Ref<Eigen::MatrixXd>& dfdu) const {

@@ -216,8 +216,8 @@ class RiccatiSolver {
   /// Phase 3 (after riccatiRecursion): inputs, gains and feedforward in the original input
   /// space, costates and equality multipliers. Split for callers that recover in their own
   /// parallel loop: recoverStage(k, scratch) after forwardStage(k) and recoverCostate(k + 1)
-  /// (and, for k = 0, recoverCostate(0)), concurrently over distinct k with one RecoveryScratch per thread from
-  /// makeRecoveryScratch(); e.g. all costates first, then all stages.
+  /// (and, for k = 0, recoverCostate(0)), concurrently over distinct k with one RecoveryScratch
+  /// per thread from makeRecoveryScratch(); e.g. all costates first, then all stages.
   QpStatus recoverSolution(const LqProblem& problem, LqSolution* solution) {
     const int n_stages = dims_.horizon();
     for (int k = 0; k <= n_stages; ++k) recoverCostate(k, solution);
@@ -252,8 +252,9 @@ class RiccatiSolver {
   }
 
   /// Input, gains (if enabled) and equality multipliers of stage @p k (needs du~_k, which
-  /// forwardStage(k) stores, and the costate of k + 1); kNumericalFailure if any of them, or the costate k + 1 (and 0, for k = 0), is not
-  /// finite. Reads no other costate. Allocation-free.
+  /// forwardStage(k) stores, and the costate of k + 1); kNumericalFailure if any of them, or
+  /// the costate k + 1 (and 0, for k = 0), is not finite. Reads no other costate.
+  /// Allocation-free.
   QpStatus recoverStage(const LqProblem& problem, int k, LqSolution* solution,
                         RecoveryScratch& ws) const {
     LqSolution& sol = *solution;
@@ -364,12 +365,12 @@ class RiccatiSolver {
     // column-major left factor with contiguous columns (small_kernels.h); G = T P = (P BA)^T.
     // W is formed in two parts: its first m columns [W_uu; W_xu] in the stage's factor panel,
     // W_xx straight into P_k (which is W_xx - Z^T Z).
-    const auto T = ps.BAt.topLeftCorner(d, n1);
-    const int ldt = kernels::ld(ps.BAt), ldh = kernels::ld(ps.H);
-    auto G = ws.G.topLeftCorner(d, n1);
     using kernels::ld;
     using kernels::Op;
     using kernels::Part;
+    const auto T = ps.BAt.topLeftCorner(d, n1);
+    const int ldt = ld(ps.BAt), ldh = ld(ps.H);
+    auto G = ws.G.topLeftCorner(d, n1);
     kernels::gemmNT<Part::kFull, Op::kAssign>(d, n1, n1, T.data(), ldt, P_next.data(),
                                               ld(P_next), G.data(), ld(ws.G));
     Eigen::MatrixXd& P = sol.P[k];
