@@ -1,5 +1,6 @@
 #include "legged_nmpc/common/config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -140,6 +141,7 @@ std::vector<std::string> ConfigNode::keys() const {
 void ConfigNode::expectKeys(const std::vector<std::string>& allowed) const {
   if (node_.IsNull()) return;
   if (!node_.IsMap()) fail("", "expected a map, got " + describe(node_));
+  std::vector<std::string> seen;
   for (const auto& kv : node_) {
     const std::string key = kv.first.Scalar();
     bool known = false;
@@ -149,6 +151,12 @@ void ConfigNode::expectKeys(const std::vector<std::string>& allowed) const {
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
       fail(key, "unknown key (known keys here: " + list + ")");
     }
+    // YAML forbids repeated keys, but the parser keeps both and lookups see only the first:
+    // "duration: 1" then "duration: 2" would silently run for 1 s.
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
+      fail(key, "key given twice (a YAML map's keys must be unique)");
+    }
+    seen.push_back(key);
   }
 }
 

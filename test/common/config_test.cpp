@@ -57,6 +57,16 @@ TEST(Config, UnknownKeyIsAnError) {
   EXPECT_NE(msg.find("known keys here: Q, name"), std::string::npos) << msg;
 }
 
+// yaml-cpp keeps both entries of a repeated key and a lookup sees only the first: the second
+// "duration" would be ignored without a word.
+TEST(Config, RepeatedKeyIsAnError) {
+  const ConfigNode root = ConfigNode::loadString("duration: 1.0\nseed: 2\nduration: 2.0\n",
+                                                 "scenario.yaml");
+  const std::string msg = errorOf([&] { root.expectKeys({"duration", "seed"}); });
+  EXPECT_NE(msg.find("scenario.yaml: key 'duration': key given twice"), std::string::npos)
+      << msg;
+}
+
 TEST(Config, WrongSizeAndTypeAreErrors) {
   const ConfigNode root = ConfigNode::loadString(kText, "task.yaml");
   EXPECT_EQ(errorOf([&] { root.child("cost").getVector("Q", 2); }),

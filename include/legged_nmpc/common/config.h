@@ -8,7 +8,7 @@
 ///
 /// Rules (the opposite of "config sprawl with silent defaults"):
 ///  * a required key that is missing is an error;
-///  * a key that the reader does not know is an error (call expectKeys());
+///  * a key that the reader does not know, or a key given twice, is an error (call expectKeys());
 ///  * a value of the wrong type or size is an error.
 /// Optional keys exist only where the reader says so explicitly (getOptional / has).
 
