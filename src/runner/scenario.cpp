@@ -65,9 +65,9 @@ Scenario parseScenario(const ConfigNode& root, const std::vector<std::string>& k
       entry.expectKeys({"t", "gait", "vx", "vy", "wz"});
       ScenarioCommand c;
       c.t = entry.get<double>("t");
-      if (c.t < 0.0 || c.t > s.duration) {
+      if (!(c.t >= 0.0 && c.t < s.duration)) {  // at t = duration it would never act
         throw ConfigError(entry.where("t") + ": must be in [0, duration = " +
-                          std::to_string(s.duration) + "], got " + std::to_string(c.t));
+                          std::to_string(s.duration) + "), got " + std::to_string(c.t));
       }
       if (!s.commands.empty() && c.t < s.commands.back().t) {
         throw ConfigError(entry.where("t") + ": command times must not decrease (" +
@@ -101,12 +101,24 @@ Scenario parseScenario(const ConfigNode& root, const std::vector<std::string>& k
       entry.expectKeys({"t", "duration", "force"});
       ScenarioPush p;
       p.t = entry.get<double>("t");
-      if (p.t < 0.0 || p.t > s.duration) {
-        throw ConfigError(entry.where("t") + ": must be in [0, duration], got " +
-                          std::to_string(p.t));
+      if (!(p.t >= 0.0 && p.t < s.duration)) {
+        throw ConfigError(entry.where("t") + ": must be in [0, duration = " +
+                          std::to_string(s.duration) + "), got " + std::to_string(p.t));
       }
       p.duration = entry.get<double>("duration");
       requirePositive(entry, "duration", p.duration);
+      // The runner applies pushes in list order and the simulator holds one at a time (a new
+      // push replaces the one in progress): a push listed out of order or overlapping the
+      // previous one would be delayed or cut short without a word.
+      if (!s.pushes.empty()) {
+        const ScenarioPush& prev = s.pushes.back();
+        if (p.t < prev.t + prev.duration - 1e-9) {  // touching pushes are fine
+          throw ConfigError(entry.where("t") + ": starts at " + std::to_string(p.t) +
+                            " s, before the previous push ends (" + std::to_string(prev.t) +
+                            " + " + std::to_string(prev.duration) +
+                            " s); list pushes in time order, one at a time");
+        }
+      }
       p.force = entry.getVector("force", 3);
       s.pushes.push_back(p);
     }

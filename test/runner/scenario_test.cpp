@@ -95,6 +95,16 @@ TEST(ScenarioTest, EveryErrorNamesTheKey) {
        "pushes[0].duration"},
       {"duration: 5\npushes:\n  - {t: 1, duration: 0.1, force: [0, 1]}\n", "pushes[0].force"},
       {"duration: 5\npushes:\n  - {t: 1, duration: 0.1}\n", "pushes[0].force"},
+      {"duration: 5\npushes:\n  - {t: 5, duration: 0.1, force: [0, 1, 0]}\n", "pushes[0].t"},
+      // Out of order, and overlapping the previous push (the simulator holds one at a time).
+      {"duration: 5\npushes:\n  - {t: 3, duration: 0.1, force: [0, 1, 0]}\n"
+       "  - {t: 1.5, duration: 0.1, force: [1, 0, 0]}\n",
+       "pushes[1].t"},
+      {"duration: 5\npushes:\n  - {t: 1, duration: 0.5, force: [0, 1, 0]}\n"
+       "  - {t: 1.2, duration: 0.1, force: [1, 0, 0]}\n",
+       "pushes[1].t"},
+      {"duration: 5\ncommands:\n  - {t: 5, vx: 1}\n", "commands[0].t"},
+      {"duration: 5\nseed: 1\nduration: 6\n", "duration"},
       {"duration: 5\nmodel_mismatch: {base_mass: 1}\n", "base_mass"},
       {"duration: 5\nfloor_friction: 0\n", "floor_friction"},
       {"duration: 5\nsensor_noise: maybe\n", "sensor_noise"},
