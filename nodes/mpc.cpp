@@ -59,6 +59,7 @@
 #include "legged_nmpc/model/robot_model.h"
 #include "legged_nmpc/mpc/mpc.h"
 #include "legged_nmpc/mpc/mpc_settings.h"
+#include "legged_nmpc/runner/settings_check.h"
 #include "legged_nmpc/ocp/gait.h"
 #include "legged_nmpc/ocp/task_settings.h"
 
@@ -94,11 +95,14 @@ class MpcNode {
                                                                       config + "task.yaml"));
     const GaitLibrary gaits = loadGaitLibrary(pnh.param<std::string>("gaits_yaml",
                                                                      config + "gaits.yaml"));
-    const MpcSettings settings = loadMpcSettings(pnh.param<std::string>("mpc_yaml",
-                                                                        config + "mpc.yaml"));
-    // The WBC settings only serve measuredState() (same workspace code as the wbc node).
-    const WbcSettings wbc_settings = loadWbcSettings(pnh.param<std::string>("wbc_yaml",
-                                                                            config + "wbc.yaml"));
+    const std::string mpc_yaml = pnh.param<std::string>("mpc_yaml", config + "mpc.yaml");
+    const std::string wbc_yaml = pnh.param<std::string>("wbc_yaml", config + "wbc.yaml");
+    const MpcSettings settings = loadMpcSettings(mpc_yaml);
+    // The WBC settings serve measuredState() (same workspace code as the wbc node) and the
+    // check that the MPC's policies reach the wbc node before they go stale.
+    const WbcSettings wbc_settings = loadWbcSettings(wbc_yaml);
+    checkSettingsFitTogether(settings, wbc_settings, gaits, mpc_yaml, wbc_yaml,
+                             pnh.param<std::string>("gaits_yaml", config + "gaits.yaml"));
     start_gait_ = pnh.param<std::string>("gait", "trot");
     if (!gaits.contains(start_gait_)) {
       std::string known;

@@ -221,9 +221,14 @@ class MujocoSimNode {
       tau_ = -damping_ * sim_->jointVelocities();
     }
     torque_source_ = source;
+    const double t_before = sim_->time();
     const SimStatus status = sim_->step(tau_);
     if (status == SimStatus::kUnstable) {
-      ROS_ERROR_THROTTLE(1.0, "mujoco_sim: MuJoCo reported an unstable simulation and reset it");
+      // MuJoCo restarted at t = 0 (as after ~reset): the ROS clock must never jump back, or
+      // every node that orders its inputs by time would ignore the rest of the run.
+      time_offset_ += t_before + sim_->timestep();
+      ROS_ERROR_THROTTLE(1.0, "mujoco_sim: MuJoCo reported an unstable simulation and reset it "
+                              "(at t = %.3f s)", stamp().toSec());
     }
     answered_ = false;
     ++steps_;

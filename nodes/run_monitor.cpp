@@ -93,7 +93,11 @@ class RunMonitor {
     done_ = true;
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
-    const RunMetrics m = computeMetrics(samples_, wall);
+    // The wall clock started at the first sample, so does the simulated time (the simulator
+    // may have run for a while before this node connected).
+    MetricsOptions options;
+    options.start_time = t_start_;
+    const RunMetrics m = computeMetrics(samples_, wall, options);
     std::printf("run through ROS: %s after %.2f s simulated in %.2f s (%.2fx real time)\n",
                 m.fell ? "FELL" : "no fall", m.sim_time, m.wall_time, m.real_time_factor);
     if (m.fell) std::printf("  fall at %.3f s: %s\n", m.fall_time, m.fall_reason.c_str());

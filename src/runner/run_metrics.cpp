@@ -44,6 +44,8 @@ std::string quoted(const std::string& s) {
 }  // namespace
 
 std::string fallReason(const RunSample& s, const FallCriteria& criteria) {
+  if (s.sim_unstable) return "simulation unstable (MuJoCo reset its state)";
+  if (s.non_finite_torque) return "non-finite joint torque from the controller";
   if (!s.p_WB.allFinite() || !s.theta_WB.allFinite()) return "non-finite base state";
   if (s.p_WB.z() < criteria.min_base_height) {
     return "base height " + number(s.p_WB.z()) + " m < " + number(criteria.min_base_height);
@@ -66,7 +68,7 @@ RunMetrics computeMetrics(const std::vector<RunSample>& samples, double wall_tim
   if (samples.empty()) throw std::invalid_argument("computeMetrics: no samples");
   RunMetrics m;
   const RunSample& first = samples.front();
-  m.sim_time = samples.back().t;
+  m.sim_time = samples.back().t - options.start_time;
   m.wall_time = wall_time;
   m.real_time_factor = wall_time > 0.0 ? m.sim_time / wall_time : 0.0;
   m.base_height.min = m.base_height.max = first.p_WB.z();

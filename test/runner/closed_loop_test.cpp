@@ -198,5 +198,95 @@ TEST(ClosedLoopTest, FeedbackGainsMustBeComputedWhenTheWbcUsesThem) {
   EXPECT_FALSE(loop.run().metrics.fell);
 }
 
+// A push far beyond anything physical makes MuJoCo reset its state to qpos0 at t = 0; the run
+// must end there as a fall with that reason, on a clock that never jumps back (it used to go on
+// from the reset state and report "no fall" after a shortened, non-monotonic run).
+TEST(ClosedLoopTest, AnUnstableSimulationEndsTheRunAsAFall) {
+  ClosedLoopConfig config = configOf("stand");
+  config.scenario.duration = 1.5;
+  ScenarioPush push;
+  push.t = 0.5;
+  push.duration = 0.01;
+  push.force = Eigen::Vector3d(0.0, 1e13, 0.0);
+  config.scenario.pushes = {push};
+  ClosedLoop loop(config);
+  const ClosedLoopResult result = loop.run();
+  const RunMetrics& m = result.metrics;
+  EXPECT_TRUE(m.fell);
+  EXPECT_NE(m.fall_reason.find("unstable"), std::string::npos) << m.fall_reason;
+  EXPECT_GE(m.fall_time, 0.5);
+  EXPECT_LT(m.fall_time, 0.52);
+  EXPECT_NEAR(m.sim_time, m.fall_time, 1e-9);
+  for (std::size_t i = 1; i < result.samples.size(); ++i) {
+    ASSERT_GT(result.samples[i].t, result.samples[i - 1].t) << "sample " << i;
+  }
+}
+
+// Values valid on their own but not together are errors that name both files and keys: an
+// MPC whose policies go stale before the next one arrives (latency + period above the WBC's
+// max_policy_age) and an initial gait that gaits.yaml does not have.
+TEST(ClosedLoopTest, SettingsThatDoNotFitTogetherAreErrors) {
+  const ClosedLoopFiles files = ClosedLoopFiles::fromRoot(LEGGED_NMPC_SOURCE_DIR);
+  const std::string dir = ::testing::TempDir();
+  auto write = [&](const std::string& name, const std::string& text) {
+    const std::string path = dir + "/" + name;
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    EXPECT_NE(f, nullptr) << path;
+    std::fputs(text.c_str(), f);
+    std::fclose(f);
+    return path;
+  };
+  auto error = [](const ClosedLoopFiles& fs, const std::string& scenario) {
+    try {
+      loadClosedLoopConfig(fs, scenario);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string slow =
+      write("latency.yaml", "duration: 2\nmpc: {latency_ms: 260}\n");
+  std::string msg = error(files, slow);
+  EXPECT_NE(msg.find("latency_ms"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("wbc.yaml: key 'max_policy_age'"), std::string::npos) << msg;
+  msg = error(files, write("rate.yaml", "duration: 2\nmpc: {rate_hz: 3}\n"));
+  EXPECT_NE(msg.find("rate_hz"), std::string::npos) << msg;
+  EXPECT_EQ(error(files, write("ok.yaml", "duration: 2\nmpc: {latency_ms: 200, rate_hz: 25}\n")),
+            "no error");
+  // With the latency measured (the solve time) only the period is known beforehand.
+  const ClosedLoopConfig base = configOf("stand");
+  MpcSettings measured = base.mpc;
+  measured.latency_mode = LatencyMode::kMeasured;
+  measured.latency_ms = 1000.0;
+  EXPECT_NO_THROW(
+      checkSettingsFitTogether(measured, base.wbc, base.gaits, "mpc.yaml", "wbc.yaml", "g.yaml"));
+  measured.rate_hz = 3.0;
+  try {
+    checkSettingsFitTogether(measured, base.wbc, base.gaits, "mpc.yaml", "wbc.yaml", "g.yaml");
+    ADD_FAILURE() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("mpc.yaml: keys 1 / 'rate_hz'"), std::string::npos)
+        << e.what();
+  }
+
+  std::string mpc_text;
+  {
+    std::FILE* f = std::fopen(files.mpc_yaml.c_str(), "r");
+    ASSERT_NE(f, nullptr);
+    char buffer[4096];
+    std::size_t n = 0;
+    while ((n = std::fread(buffer, 1, sizeof(buffer), f)) > 0) mpc_text.append(buffer, n);
+    std::fclose(f);
+  }
+  const std::size_t at = mpc_text.find("initial_gait: stance");
+  ASSERT_NE(at, std::string::npos);
+  mpc_text.replace(at, std::string("initial_gait: stance").size(), "initial_gait: stanc");
+  ClosedLoopFiles typo = files;
+  typo.mpc_yaml = write("mpc.yaml", mpc_text);
+  msg = error(typo, write("plain.yaml", "duration: 2\n"));
+  EXPECT_NE(msg.find(typo.mpc_yaml), std::string::npos) << msg;
+  EXPECT_NE(msg.find("key 'initial_gait': unknown gait 'stanc'"), std::string::npos) << msg;
+}
+
 }  // namespace
 }  // namespace legged_nmpc

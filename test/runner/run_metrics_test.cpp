@@ -87,6 +87,31 @@ TEST(RunMetricsTest, FallsAreDetectedByEachCriterion) {
   EXPECT_TRUE(fallReason(base[0]).empty());
 }
 
+TEST(RunMetricsTest, AStepTheSimulatorRejectedIsAFall) {
+  for (const bool unstable : {true, false}) {
+    std::vector<RunSample> log = straightLine(2.0, 0.0, 0.0, 0.0);
+    (unstable ? log[700].sim_unstable : log[700].non_finite_torque) = true;
+    const RunMetrics m = computeMetrics(log, 1.0);
+    EXPECT_TRUE(m.fell);
+    EXPECT_NEAR(m.fall_time, 0.7, 1e-9);
+    EXPECT_NE(m.fall_reason.find(unstable ? "simulation unstable" : "non-finite joint torque"),
+              std::string::npos)
+        << m.fall_reason;
+  }
+}
+
+// A monitor that joins a running simulation: simulated time counts from its first sample.
+TEST(RunMetricsTest, SimulatedTimeCountsFromTheStartTime) {
+  std::vector<RunSample> log = straightLine(3.0, 0.0, 0.0, 0.0);
+  log.erase(log.begin(), log.begin() + 290);  // first sample at 0.29 s
+  EXPECT_NEAR(computeMetrics(log, 2.0).sim_time, 3.0, 1e-12);
+  MetricsOptions options;
+  options.start_time = log.front().t;
+  const RunMetrics m = computeMetrics(log, 2.0, options);
+  EXPECT_NEAR(m.sim_time, 2.71, 1e-12);
+  EXPECT_NEAR(m.real_time_factor, 2.71 / 2.0, 1e-12);
+}
+
 TEST(RunMetricsTest, HeightAttitudeSolveTimesFrictionAndSaturation) {
   std::vector<RunSample> log = straightLine(1.0, 0.0, 0.0, 0.0);  // 1001 samples
   for (std::size_t i = 0; i < log.size(); ++i) {

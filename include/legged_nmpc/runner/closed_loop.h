@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -39,6 +40,7 @@
 #include "legged_nmpc/runner/policy_delay.h"
 #include "legged_nmpc/runner/run_metrics.h"
 #include "legged_nmpc/runner/scenario.h"
+#include "legged_nmpc/runner/settings_check.h"
 #include "legged_nmpc/sim/mujoco_sim.h"
 #include "legged_nmpc/sim/sim_settings.h"
 
@@ -100,6 +102,9 @@ inline ClosedLoopConfig loadClosedLoopConfig(const ClosedLoopFiles& files,
     c.task.friction_cone.friction_coefficient = *s.mpc.friction_coefficient;
   }
   c.mpc.validate();
+  checkSettingsFitTogether(c.mpc, c.wbc, c.gaits,
+                           files.mpc_yaml + " (with the scenario's mpc overrides)", files.wbc_yaml,
+                           files.gaits_yaml);
   c.sim.scene_path = files.scene_xml;
   if (s.floor_friction) c.sim.floor_friction = *s.floor_friction;
   c.sim.base_mass_add = s.base_mass_add;
@@ -216,14 +221,25 @@ class ClosedLoop {
       }
       const WbcStatus wbc_status = wbc_.compute(delay_.active(), t, q_, v_, measured, &tau);
       // 6. simulate, log, check
-      sim_.step(tau);
+      const SimStatus sim_status = sim_.step(tau);
       RunSample sample;
       const SimBaseState& base = sim_.base();
-      sample.t = sim_.time();
+      // After an unstable step MuJoCo has reset its clock (and state) to 0: keep the run's time.
+      sample.t = sim_status == SimStatus::kUnstable ? t + dt : sim_.time();
+      sample.sim_unstable = sim_status == SimStatus::kUnstable;
+      sample.non_finite_torque = sim_status == SimStatus::kNonFiniteTorque;
       sample.p_WB = base.p_WB;
       sample.theta_WB = base.theta_WB;
       sample.v_WB = base.v_WB;
       sample.omega_W = base.omega_WB_W;
+      if (sample.sim_unstable && !result.samples.empty()) {
+        // The reset state is not the robot's: the metrics keep its last real pose.
+        const RunSample& last = result.samples.back();
+        sample.p_WB = last.p_WB;
+        sample.theta_WB = last.theta_WB;
+        sample.v_WB = last.v_WB;
+        sample.omega_W = last.omega_W;
+      }
       sample.command = command;
       sample.command_start = command_start;
       sample.non_foot_contacts = sim_.contacts().non_foot_contacts;

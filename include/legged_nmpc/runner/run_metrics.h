@@ -30,10 +30,15 @@ struct RunSample {
   double solve_ms = 0.0;        ///< its SQP wall time (ms) if mpc_updated
   bool sqp_failed = false;      ///< its status was not usable (if mpc_updated)
   bool wbc_safe_mode = false;   ///< the WBC was in its safe mode (no usable policy)
+  /// The simulator reported this step unusable: MuJoCo reset an unstable state (the base
+  /// "teleports" to qpos0 at time 0), or the controller's torque had a NaN/inf entry (zero
+  /// torque was applied instead). Either ends the run as a fall.
+  bool sim_unstable = false;
+  bool non_finite_torque = false;
 };
 
 /// Fall criteria (issue 5): base height < 0.35 m, |roll| or |pitch| > 0.6 rad, or a body other
-/// than a foot touching the floor.
+/// than a foot touching the floor; also a step the simulator reported unusable (RunSample).
 struct FallCriteria {
   double min_base_height = 0.35;  ///< m
   double max_abs_tilt = 0.6;      ///< rad (roll and pitch)
@@ -49,6 +54,10 @@ struct MetricsOptions {
   /// The friction margin ignores the first startup_time seconds (s): the robot is reset with
   /// its feet just touching the floor and the first contact impulse slides them a little.
   double startup_time = 0.1;
+  /// Simulated time at which the log starts (s): sim_time = t of the last sample − start_time.
+  /// 0 for the runner (its clock starts with the run); a monitor that joins a running
+  /// simulation passes the time of its first sample, the same instant its wall clock starts.
+  double start_time = 0.0;
   FallCriteria fall;
 };
 
