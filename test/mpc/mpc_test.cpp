@@ -214,6 +214,29 @@ TEST(MpcTest, NonFiniteStateKeepsThePreviousPolicy) {
   EXPECT_EQ(mpc->policy().startTime(), t0);
 }
 
+// After updates failed for longer than a horizon, the old plan ended before t: the next update
+// starts again from the standing guess with initial_sqp_iterations (a real-time iteration from
+// the extrapolated old plan did 1 iteration from a guess metres away, in the wrong gait phase).
+TEST(MpcTest, APlanThatEndedBeforeTheUpdateIsNotShiftedButReplacedByAColdStart) {
+  MpcSettings settings;
+  settings.external_force_estimate.gain = 0.0;
+  auto mpc = makeMpc(settings);
+  ASSERT_EQ(mpc->requestGait("trot", 0.0), MpcStatus::kOk);
+  mpc->setCommand({0.5, 0.0, 0.0});
+  const StateVector s = mpc->problem().standingState();
+  mpc->update(0.0, s);
+  ASSERT_EQ(mpc->info().status, MpcStatus::kOk);
+  ASSERT_GT(mpc->info().sqp_iterations, 1);  // the cold start at t = 0
+  mpc->update(0.01, s);
+  ASSERT_EQ(mpc->info().status, MpcStatus::kOk);
+  EXPECT_EQ(mpc->info().sqp_iterations, 1);  // warm: one real-time iteration
+  const double end = mpc->policy().endTime();
+  mpc->update(end + 0.5, s);
+  ASSERT_EQ(mpc->info().status, MpcStatus::kOk);
+  EXPECT_GT(mpc->info().sqp_iterations, 1);
+  EXPECT_EQ(mpc->policy().startTime(), end + 0.5);
+}
+
 // The tracked command (what the reference starts from) moves toward the requested one by
 // exactly a·Δt per update, Δt the time since the previous update (also when Δt varies), and
 // lands exactly on it; command() stays the request.

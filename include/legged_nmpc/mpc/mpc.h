@@ -170,7 +170,9 @@ class Mpc {
 
   /// One MPC update at time @p t (s) from the measured OCP state @p s_measured (24, see
   /// state_input_layout.h; WholeBodyController::measuredState computes it). Returns the policy
-  /// (the new one on success, the previous one otherwise; see info().status).
+  /// (the new one on success, the previous one otherwise; see info().status). The guess is the
+  /// previous plan shifted to t, or — before the first success, after resetWarmStart(), or when
+  /// the previous plan ended before t — the standing guess solved with initial_sqp_iterations.
   const Policy& update(double t, const StateVector& s_measured) {
     const auto start = std::chrono::steady_clock::now();
     info_.time = t;
@@ -196,7 +198,9 @@ class Mpc {
       for (int k = 0; k <= n; ++k) times_[static_cast<std::size_t>(k)] = problem_->nodeTime(k);
       for (int k = 0; k < n; ++k) contacts_[static_cast<std::size_t>(k)] = problem_->contactFlags(k);
       SqpSolver* solver = solver_.get();
-      if (policy_.valid) {
+      // A plan that ended before t (updates failed for a whole horizon) says nothing about the
+      // new one: shifting it would extrapolate its last state over the whole horizon.
+      if (policy_.valid && t < policy_.endTime()) {
         shiftGuess(policy_, times_, contacts_, problem_->mass(),
                    ReferenceGenerator::kGravityAcceleration, &x_guess_, &u_guess_);
       } else {
