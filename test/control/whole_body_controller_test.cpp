@@ -407,6 +407,16 @@ TEST(WholeBodyController, SafeModeBlendsFromTheHeldToTheDefaultPosture) {
   EXPECT_NEAR(tau_end(4) - tau_enter(4), -kp * 0.2, 1e-9);   // at the default
   EXPECT_LT((tau_end - tau_enter).norm(), kp * 0.2 + 1e-9);   // only RF_HFE moves
 
+  // Entered at a non-finite time, the blend starts at the first finite one (it used to count
+  // from t = 0 and jump straight to the default posture, a torque step of kp * 0.2 here).
+  WholeBodyController late(model, anymalLegFrames(), s);
+  JointTorques tau;
+  EXPECT_EQ(late.compute(invalid, kNaN, q, v, &tau), WbcStatus::kNonFiniteInput);
+  EXPECT_EQ(late.compute(invalid, 3.0, q, v, &tau), WbcStatus::kPolicyInvalid);
+  EXPECT_LT((tau - tau_enter).norm(), 1e-9);
+  EXPECT_EQ(late.compute(invalid, 3.5, q, v, &tau), WbcStatus::kPolicyInvalid);
+  EXPECT_LT((tau - tau_half).norm(), 1e-9);
+
   // On entry the held posture is the measured one: the torque is pure support feed-forward,
   // −J_legᵀ f_z e_z per foot.
   RobotData data(model);

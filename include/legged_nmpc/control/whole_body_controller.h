@@ -371,11 +371,13 @@ class WholeBodyController {
                    const ContactFlags* measured) {
     if (!safe_active_) {
       safe_active_ = true;
-      safe_enter_time_ = std::isfinite(t) ? t : 0.0;
+      safe_enter_time_ = t;  // NaN if entered at a non-finite time: set at the first finite one
       q_hold_ = q.tail<kNumJoints>();
       safe_alpha_ = 0.0;
     }
     if (std::isfinite(t)) {
+      // Entered at a non-finite time: the blend starts now (with 0 it would jump to the end).
+      if (!std::isfinite(safe_enter_time_)) safe_enter_time_ = t;
       safe_alpha_ = settings_.safe_mode.blend_time > 0.0
                         ? std::clamp((t - safe_enter_time_) / settings_.safe_mode.blend_time,
                                      0.0, 1.0)
@@ -425,7 +427,9 @@ class WholeBodyController {
     if (!std::isfinite(t) || !joints_finite || !q.head<6>().allFinite() ||
         !v.head<6>().allFinite()) {
       status = WbcStatus::kNonFiniteInput;
-      if (joints_finite) {
+      if (joints_finite && q.head<6>().allFinite() && v.head<6>().allFinite()) {
+        holdPosture(t, q, v, measured);  // only the time is not finite: the state is usable
+      } else if (joints_finite) {
         // Level base at rest: the leg gravity is then only approximate, the PD does the rest.
         q_ws_.head<6>().setZero();
         q_ws_.tail<kNumJoints>() = q.tail<kNumJoints>();
