@@ -29,7 +29,6 @@
 #include <legged_nmpc/RobotState.h>
 
 #include <Eigen/Core>
-#include <array>
 #include <cmath>
 #include <exception>
 #include <memory>
@@ -82,6 +81,9 @@ class WbcNode {
     wbc_ = std::make_unique<WholeBodyController>(*model_, legs_, wbc_settings);
     q_ = Eigen::VectorXd::Zero(model_->nq());
     v_ = Eigen::VectorXd::Zero(model_->nv());
+    // Lockstep: the policies in flight are the ones released within the latency, one per MPC
+    // period (+ the one being received); a fixed 8 dropped due ones at latencies >= 8 periods.
+    queue_.resize(static_cast<std::size_t>(latency_steps_ / mpc_period_ + 3));
     for (Slot& slot : queue_) slot.policy.resize(1);
 
     cmd_.name = ros_conversions::jointNames();
@@ -106,7 +108,7 @@ class WbcNode {
 
   void onPolicy(const MpcPolicy::ConstPtr& msg) {
     if (queue_size_ == static_cast<int>(queue_.size())) {
-      // Should not happen (latency <= a few MPC periods): drop the oldest.
+      // Should not happen (the queue covers the latency): drop the oldest.
       queue_head_ = (queue_head_ + 1) % static_cast<int>(queue_.size());
       --queue_size_;
     }
@@ -255,7 +257,7 @@ class WbcNode {
   double diagnostics_period_ = 0.1;
   double next_diagnostics_ = 0.0;
 
-  std::array<Slot, 8> queue_;
+  std::vector<Slot> queue_;  // ring buffer, sized in the constructor
   int queue_head_ = 0;
   int queue_size_ = 0;
   Policy active_;
