@@ -13,7 +13,10 @@
 /// Pacing (~pacing):
 ///  * realtime: one step per millisecond of wall time; each step applies the latest command if
 ///    it is finite, has 12 efforts and is at most ~torque_timeout old (sim time), otherwise the
-///    joints are damped (tau = -~damping v_j) and a throttled error says why.
+///    joints are damped (tau = -~damping v_j) and a throttled error says why. The clock starts
+///    with the first command (and again after ~reset): until then the state is held and
+///    republished like in lockstep, so the robot does not sag under damping alone while the
+///    controllers start up (it went down to 0.44 m of 0.59 m in the demo).
 ///  * lockstep: the sim advances only once a command stamped with the CURRENT sim time arrived
 ///    (a controller answers every state it receives), so a run does not depend on wall-clock
 ///    timing. A rejected (NaN, wrong size) command counts as an answer and is damped. While it
@@ -79,11 +82,28 @@ class MujocoSimNode {
     x0_ = pnh.param("x", 0.0);
     y0_ = pnh.param("y", 0.0);
     yaw0_ = pnh.param("yaw", 0.0);
+    const int noise_seed = pnh.param("noise_seed", 1);
+    // A bad value would misbehave quietly (publish_rate 0: a state every ~2^31 steps; a
+    // negative seed wraps to a huge one): refuse it, naming the parameter.
+    auto require = [](bool ok, const std::string& what) {
+      if (!ok) throw std::invalid_argument("mujoco_sim: ~" + what);
+    };
+    require(torque_timeout_ > 0.0 && std::isfinite(torque_timeout_),
+            "torque_timeout must be > 0 s, got " + std::to_string(torque_timeout_));
+    require(damping_ >= 0.0 && std::isfinite(damping_),
+            "damping must be >= 0, got " + std::to_string(damping_));
+    require(publish_rate > 0.0 && std::isfinite(publish_rate),
+            "publish_rate must be > 0 Hz, got " + std::to_string(publish_rate));
+    require(republish_period_ > 0.0 && std::isfinite(republish_period_),
+            "lockstep_republish_period must be > 0 s, got " + std::to_string(republish_period_));
+    require(std::isfinite(x0_) && std::isfinite(y0_) && std::isfinite(yaw0_),
+            "x, y and yaw must be finite");
+    require(noise_seed >= 0, "noise_seed must be >= 0, got " + std::to_string(noise_seed));
 
     SimSettings settings;
     settings.floor_friction = pnh.param("floor_friction", settings.floor_friction);
     settings.sensor_noise = pnh.param("sensor_noise", settings.sensor_noise);
-    settings.noise_seed = static_cast<std::uint64_t>(pnh.param("noise_seed", 1));
+    settings.noise_seed = static_cast<std::uint64_t>(noise_seed);
     settings.actuation_delay_steps =
         pnh.param("actuation_delay_steps", settings.actuation_delay_steps);
     sim_ = std::make_unique<MujocoSim>(scene, settings);
@@ -134,6 +154,18 @@ class MujocoSimNode {
           }
         }
         if (!ros::ok()) break;
+      } else if (!have_command_) {
+        // Real time starts with the first command: hold and republish until then.
+        ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.0005));
+        const ros::WallTime now = ros::WallTime::now();
+        if (!have_command_) {
+          if ((now - last_publish).toSec() > republish_period_) {
+            publishState();
+            last_publish = now;
+          }
+          continue;
+        }
+        next = now;
       } else {
         ros::getGlobalCallbackQueue()->callAvailable();
       }

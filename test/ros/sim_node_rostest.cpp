@@ -1,4 +1,5 @@
-// rostest node of test/ros/sim_node.test: drives mujoco_sim (lockstep) as a controller would.
+// rostest node of test/ros/sim_node.test (lockstep) and sim_node_realtime.test (the real-time
+// start): drives mujoco_sim as a controller would.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
@@ -186,6 +187,23 @@ TEST_F(SimNodeTest, PushMovesTheBaseAndResetPutsItBackWithoutTurningTheClockBack
   EXPECT_NEAR(s->q[3], 0.3, 1e-9) << "yaw";
   for (int i = 0; i < 18; ++i) EXPECT_EQ(s->v[i], 0.0);
   for (int i = 0; i < 12; ++i) EXPECT_NEAR(s->q[6 + i], q_stand_(i), 1e-12);
+}
+
+// Run by sim_node_realtime.test (realtime pacing): until the first command the simulator holds
+// the robot (the clock stands still and the state is republished) instead of letting it sag
+// under the joint damping while the controllers start; the first command starts real time.
+TEST_F(SimNodeTest, RealTimeClockStartsWithTheFirstCommand) {
+  const RobotState first = *state_->latest();
+  ros::WallDuration(0.5).sleep();
+  const RobotState held = *state_->latest();
+  EXPECT_EQ(held.header.stamp, first.header.stamp);
+  for (int i = 0; i < 18; ++i) EXPECT_EQ(held.q[i], first.q[i]) << "coordinate " << i;
+  mode_ = Answer::kPd;
+  const double t0 = first.header.stamp.toSec();
+  ASSERT_TRUE(state_->waitFor([&](const RobotState& s) { return s.header.stamp.toSec() >= t0 + 0.2; },
+                              30.0));
+  mode_ = Answer::kSilent;
+  EXPECT_GT(state_->latest()->q[2], 0.45) << "base height";
 }
 
 }  // namespace
