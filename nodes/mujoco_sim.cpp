@@ -109,8 +109,8 @@ class MujocoSimNode {
     sim_ = std::make_unique<MujocoSim>(scene, settings);
     q_stand_ = loadLegFrames(robot_yaml).default_joint_positions;
     sim_->resetStanding(q_stand_, x0_, y0_, yaw0_);
-    publish_every_ = std::max(1, static_cast<int>(std::lround(1.0 / (publish_rate *
-                                                                      sim_->timestep()))));
+    publish_every_ = static_cast<int>(
+        std::clamp(std::round(1.0 / (publish_rate * sim_->timestep())), 1.0, 1e9));
 
     joint_names_ = ros_conversions::jointNames();
     clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
@@ -168,6 +168,7 @@ class MujocoSimNode {
         next = now;
       } else {
         ros::getGlobalCallbackQueue()->callAvailable();
+        if (!have_command_) continue;  // a ~reset just now: hold until the next command
       }
       stepOnce();
       publishState();
@@ -189,6 +190,9 @@ class MujocoSimNode {
 
   void onTorques(const JointTorqueCommand::ConstPtr& msg) {
     if (lockstep_ && msg->header.stamp != stamp()) return;  // answer to an older state
+    // Real time: a command computed for a state before the last ~reset must not restart the
+    // clock on the reset robot.
+    if (!lockstep_ && msg->header.stamp < reset_stamp_) return;
     const std::string error = ros_conversions::torquesFromMsg(*msg, joint_names_, &tau_command_);
     if (!error.empty()) {
       ROS_ERROR_THROTTLE(1.0, "mujoco_sim: torque command rejected (%s): damping the joints",
@@ -211,6 +215,7 @@ class MujocoSimNode {
     // MujocoSim restarts at t = 0; the ROS clock must never jump back.
     time_offset_ += sim_->time() + sim_->timestep();
     sim_->resetStanding(q_stand_, req.x, req.y, req.yaw);
+    reset_stamp_ = stamp();
     have_command_ = false;
     command_state_ = RobotState::TORQUE_DAMPING_NO_COMMAND;
     answered_ = false;
@@ -256,9 +261,10 @@ class MujocoSimNode {
     const double t_before = sim_->time();
     const SimStatus status = sim_->step(tau_);
     if (status == SimStatus::kUnstable) {
-      // MuJoCo restarted at t = 0 (as after ~reset): the ROS clock must never jump back, or
-      // every node that orders its inputs by time would ignore the rest of the run.
-      time_offset_ += t_before + sim_->timestep();
+      // MuJoCo restarted from t = 0 (and stepped once): the ROS clock must go on by one step
+      // and never jump back, or every node that orders its inputs by time would ignore the
+      // rest of the run.
+      time_offset_ += t_before + sim_->timestep() - sim_->time();
       ROS_ERROR_THROTTLE(1.0, "mujoco_sim: MuJoCo reported an unstable simulation and reset it "
                               "(at t = %.3f s)", stamp().toSec());
     }
@@ -363,6 +369,7 @@ class MujocoSimNode {
   double x0_ = 0.0, y0_ = 0.0, yaw0_ = 0.0;
   int publish_every_ = 10;
   double time_offset_ = 0.0;
+  ros::Time reset_stamp_;  // stamp of the state after the last ~reset (0 before any)
   long steps_ = 0;
 
   // Latest command.

@@ -83,7 +83,7 @@ RunMetrics computeMetrics(const std::vector<RunSample>& samples, double wall_tim
       const std::string reason = fallReason(s, options.fall);
       if (!reason.empty()) {
         m.fell = true;
-        m.fall_time = s.t;
+        m.fall_time = s.t - options.start_time;
         m.fall_reason = reason;
       }
     }

@@ -338,13 +338,19 @@ SimStatus MujocoSim::step(const Eigen::Ref<const Eigen::VectorXd>& tau) {
     for (int k = 0; k < 6; ++k) wrench[k] = 0.0;
   }
 
-  const int warnings_before = instabilityWarnings(data_.get());
+  // MuJoCo's reset (mj_resetData) zeroes these counters and its check then sets one to 1, so
+  // comparing with the count before the step missed every instability after the first: count
+  // from zero at each step.
+  for (const int w : {mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC}) data_->warning[w].number = 0;
   mj_step(model_.get(), data_.get());
   ++step_count_;
+  if (instabilityWarnings(data_.get()) > 0) {
+    status = SimStatus::kUnstable;
+    clearPush();  // a push still in progress would hit the reset state again
+  }
   if (push_steps_remaining_ == 0) {
     for (int k = 0; k < 6; ++k) wrench[k] = 0.0;
   }
-  if (instabilityWarnings(data_.get()) != warnings_before) status = SimStatus::kUnstable;
 
   for (int i = 0; i < kNumJoints; ++i) tau_applied_(i) = data_->qfrc_actuator[joint_dof_[i]];
   last_status_ = status;

@@ -110,6 +110,8 @@ TEST(RunMetricsTest, SimulatedTimeCountsFromTheStartTime) {
   const RunMetrics m = computeMetrics(log, 2.0, options);
   EXPECT_NEAR(m.sim_time, 2.71, 1e-12);
   EXPECT_NEAR(m.real_time_factor, 2.71 / 2.0, 1e-12);
+  log[1000].p_WB.z() = 0.2;  // falls at t = 1.29 s, 1.0 s after the log starts
+  EXPECT_NEAR(computeMetrics(log, 2.0, options).fall_time, 1.0, 1e-12);
 }
 
 TEST(RunMetricsTest, HeightAttitudeSolveTimesFrictionAndSaturation) {

@@ -6,6 +6,8 @@
 #include "legged_nmpc/sim/mujoco_sim.h"
 
 #include <gtest/gtest.h>
+
+#include <cstdio>
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Geometry>
@@ -218,8 +220,23 @@ TEST(MujocoSim, DivergedStateIsReportedAsUnstable) {
   EXPECT_EQ(sim.lastStatus(), SimStatus::kUnstable);
   EXPECT_TRUE(sim.state().v.allFinite());
   EXPECT_STREQ(to_string(SimStatus::kUnstable), "unstable");
+  // MuJoCo reset and then integrated one step from its reference state.
+  std::printf("time after the reset step: %.6f s\n", sim.time());
+  EXPECT_NEAR(sim.time(), sim.timestep(), 1e-12);
   // Stepping on from MuJoCo's reset state is well defined again.
   EXPECT_EQ(sim.step(Vector12::Zero()), SimStatus::kOk);
+  // A push in progress is dropped with the reset (it would hit the reset state again).
+  sim.reset(q, Vector18::Zero());
+  sim.applyPush(Eigen::Vector3d(0.0, 1e13, 0.0), Eigen::Vector3d::Zero(), 0.01);
+  EXPECT_EQ(sim.step(Vector12::Zero()), SimStatus::kUnstable);
+  EXPECT_EQ(sim.pushStepsRemaining(), 0);
+  EXPECT_EQ(sim.step(Vector12::Zero()), SimStatus::kOk);
+  EXPECT_LT(sim.state().v.norm(), 1.0);
+  // A second divergence without a reset() in between is reported too (MuJoCo's own reset
+  // zeroes the warning counters and its check sets one again, so comparing counts before and
+  // after the step made every instability after the first look like none).
+  sim.applyPush(Eigen::Vector3d(0.0, 1e13, 0.0), Eigen::Vector3d::Zero(), 0.001);
+  EXPECT_EQ(sim.step(Vector12::Zero()), SimStatus::kUnstable);
 }
 
 TEST(MujocoSim, TorqueSaturatesAtTheMotorLimit) {

@@ -224,7 +224,8 @@ class ClosedLoop {
       const SimStatus sim_status = sim_.step(tau);
       RunSample sample;
       const SimBaseState& base = sim_.base();
-      // After an unstable step MuJoCo has reset its clock (and state) to 0: keep the run's time.
+      // After an unstable step MuJoCo has reset its clock and state (to one step from qpos0 at
+      // t = 0): the sample keeps the run's time.
       sample.t = sim_status == SimStatus::kUnstable ? t + dt : sim_.time();
       sample.sim_unstable = sim_status == SimStatus::kUnstable;
       sample.non_finite_torque = sim_status == SimStatus::kNonFiniteTorque;

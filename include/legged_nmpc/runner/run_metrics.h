@@ -54,9 +54,9 @@ struct MetricsOptions {
   /// The friction margin ignores the first startup_time seconds (s): the robot is reset with
   /// its feet just touching the floor and the first contact impulse slides them a little.
   double startup_time = 0.1;
-  /// Simulated time at which the log starts (s): sim_time = t of the last sample − start_time.
-  /// 0 for the runner (its clock starts with the run); a monitor that joins a running
-  /// simulation passes the time of its first sample, the same instant its wall clock starts.
+  /// Simulated time at which the log starts (s): sim_time and fall_time count from it (t of the
+  /// sample − start_time). 0 for the runner (its clock starts with the run); a monitor that
+  /// joins a running simulation passes the time of its first sample, when its wall clock starts.
   double start_time = 0.0;
   FallCriteria fall;
 };

@@ -50,7 +50,8 @@ enum class SimStatus {
   kOk,               ///< the torque was applied and the step is finite
   kNonFiniteTorque,  ///< tau had a NaN/inf entry: a ZERO torque vector was used instead
   /// MuJoCo detected a non-finite or huge state/acceleration and reset its data: the state is
-  /// then the MJCF's qpos0 at rest and time 0. A closed loop should stop (the robot "fell").
+  /// then one step from the MJCF's qpos0 at rest (time = one timestep), and a push in progress
+  /// is dropped. A closed loop should stop (the robot "fell").
   kUnstable,
 };
 
