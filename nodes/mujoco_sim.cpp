@@ -144,29 +144,13 @@ class MujocoSimNode {
     const ros::WallDuration dt(sim_->timestep());
     while (ros::ok()) {
       if (lockstep_) {
-        // Wait for the answer to the current state.
-        while (ros::ok() && !answered_) {
-          ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.0005));
-          const ros::WallTime now = ros::WallTime::now();
-          if (!answered_ && (now - last_publish).toSec() > republish_period_) {
-            publishState();
-            last_publish = now;
-          }
-        }
-        if (!ros::ok()) break;
-      } else if (!have_command_) {
-        // Real time starts with the first command: hold and republish until then.
-        ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.0005));
-        const ros::WallTime now = ros::WallTime::now();
-        if (!have_command_) {
-          if ((now - last_publish).toSec() > republish_period_) {
-            publishState();
-            last_publish = now;
-          }
-          continue;
-        }
-        next = now;
+        if (!holdUntil([this] { return answered_; }, &last_publish)) break;  // the answer
       } else {
+        if (!have_command_) {
+          // Real time starts with the first command (and again after ~reset).
+          if (!holdUntil([this] { return have_command_; }, &last_publish)) break;
+          next = ros::WallTime::now();
+        }
         ros::getGlobalCallbackQueue()->callAvailable();
         if (!have_command_) continue;  // a ~reset just now: hold until the next command
       }
@@ -187,6 +171,22 @@ class MujocoSimNode {
 
  private:
   ros::Time stamp() const { return ros::Time(time_offset_ + sim_->time()); }
+
+  // Serves callbacks until ready() holds, republishing the waiting state every
+  // ~lockstep_republish_period (a controller that subscribed late still gets it). False on
+  // shutdown.
+  template <typename Ready>
+  bool holdUntil(Ready ready, ros::WallTime* last_publish) {
+    while (ros::ok() && !ready()) {
+      ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.0005));
+      const ros::WallTime now = ros::WallTime::now();
+      if (!ready() && (now - *last_publish).toSec() > republish_period_) {
+        publishState();
+        *last_publish = now;
+      }
+    }
+    return ros::ok();
+  }
 
   void onTorques(const JointTorqueCommand::ConstPtr& msg) {
     if (lockstep_ && msg->header.stamp != stamp()) return;  // answer to an older state

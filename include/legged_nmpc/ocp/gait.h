@@ -113,9 +113,8 @@ class GaitLibrary {
   const Gait& at(const std::string& name) const {
     const int index = indexOf(name);
     if (index < 0) {
-      std::string known;
-      for (const Gait& gait : gaits_) known += (known.empty() ? "" : ", ") + gait.name();
-      throw std::invalid_argument("unknown gait '" + name + "' (known gaits: " + known + ")");
+      throw std::invalid_argument("unknown gait '" + name + "' (known gaits: " + joinedNames() +
+                                  ")");
     }
     return gaits_[index];
   }
@@ -125,6 +124,12 @@ class GaitLibrary {
   std::vector<std::string> names() const {
     std::vector<std::string> out;
     for (const Gait& gait : gaits_) out.push_back(gait.name());
+    return out;
+  }
+  /// The names, comma-separated (for error messages).
+  std::string joinedNames() const {
+    std::string out;
+    for (const Gait& gait : gaits_) out += (out.empty() ? "" : ", ") + gait.name();
     return out;
   }
   /// Number of gaits.

@@ -3,9 +3,7 @@
 /// Checks of settings that are valid one by one but not together (mpc.yaml vs wbc.yaml vs
 /// gaits.yaml), shared by the lockstep runner and the ROS mpc node. No MuJoCo, no ROS.
 
-#include <algorithm>
 #include <string>
-#include <vector>
 
 #include "legged_nmpc/common/config.h"
 #include "legged_nmpc/control/wbc_settings.h"
@@ -22,12 +20,9 @@ namespace legged_nmpc {
 inline void checkSettingsFitTogether(const MpcSettings& mpc, const WbcSettings& wbc,
                                      const GaitLibrary& gaits, const std::string& mpc_file,
                                      const std::string& wbc_file, const std::string& gaits_file) {
-  const std::vector<std::string> gait_names = gaits.names();
-  if (std::find(gait_names.begin(), gait_names.end(), mpc.initial_gait) == gait_names.end()) {
-    std::string known;
-    for (const std::string& g : gait_names) known += (known.empty() ? "" : ", ") + g;
+  if (!gaits.contains(mpc.initial_gait)) {
     throw ConfigError(mpc_file + ": key 'initial_gait': unknown gait '" + mpc.initial_gait +
-                      "' (" + gaits_file + " has: " + known + ")");
+                      "' (" + gaits_file + " has: " + gaits.joinedNames() + ")");
   }
   // Past max_policy_age the robot would spend part of every period in safe mode (measured:
   // 99 % of a trot at 260 ms latency).
