@@ -59,14 +59,22 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
-find_package(mujoco QUIET)
+if(LEGGED_NMPC_BUILD_TESTS)
+  # Most suites run the robot in the MuJoCo simulator: without it they cannot build.
+  find_package(mujoco REQUIRED)
+else()
+  find_package(mujoco QUIET)
+endif()
 
-# SuiteSparse 5 (Debian 12) ships no CMake config: find the pieces the reference QP uses.
-find_path(SUITESPARSE_INCLUDE_DIR NAMES umfpack.h cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
-foreach(_lib umfpack cholmod amd colamd suitesparseconfig)
-  find_library(SUITESPARSE_${_lib}_LIBRARY NAMES ${_lib} REQUIRED)
-  list(APPEND SUITESPARSE_LIBRARIES ${SUITESPARSE_${_lib}_LIBRARY})
-endforeach()
+if(LEGGED_NMPC_BUILD_TESTS OR LEGGED_NMPC_BUILD_BENCHMARKS)
+  # SuiteSparse 5 (Debian 12) ships no CMake config: find the pieces the reference QP (the
+  # sparse KKT solver of legged_nmpc_testing, a test-only oracle) uses.
+  find_path(SUITESPARSE_INCLUDE_DIR NAMES umfpack.h cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+  foreach(_lib umfpack cholmod amd colamd suitesparseconfig)
+    find_library(SUITESPARSE_${_lib}_LIBRARY NAMES ${_lib} REQUIRED)
+    list(APPEND SUITESPARSE_LIBRARIES ${SUITESPARSE_${_lib}_LIBRARY})
+  endforeach()
+endif()
 
 # ---------------------------------------------------------------------------------------------
 # ROS (catkin) — only the nodes use it; the core never includes a ROS header.
@@ -95,7 +103,9 @@ endif()
 set(LEGGED_NMPC_SHARE_DIR "${CMAKE_INSTALL_FULL_DATADIR}/legged_nmpc")
 
 # ---------------------------------------------------------------------------------------------
-# The core: header-first (include/legged_nmpc/...), parsing/config/reference solver in src/.
+# The core: header-first (include/legged_nmpc/...: every interface and its contract), each heavy
+# class's member definitions in a .cpp beside it in src/, compiled once here rather than in every
+# test and tool that includes the header. ROS-free and MuJoCo-free.
 file(GLOB_RECURSE LEGGED_NMPC_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/common/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/model/*.cpp
@@ -105,23 +115,25 @@ file(GLOB_RECURSE LEGGED_NMPC_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/control/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/estimation/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/runner/*.cpp)
+# The closed-loop runner steps the MuJoCo simulator: it belongs to the sim-side library.
+set(LEGGED_NMPC_CLOSED_LOOP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/runner/closed_loop.cpp)
+list(REMOVE_ITEM LEGGED_NMPC_CORE_SOURCES ${LEGGED_NMPC_CLOSED_LOOP_SOURCES})
 add_library(legged_nmpc_core STATIC ${LEGGED_NMPC_CORE_SOURCES})
 add_library(legged_nmpc::core ALIAS legged_nmpc_core)
 set_target_properties(legged_nmpc_core PROPERTIES EXPORT_NAME core OUTPUT_NAME legged_nmpc_core)
 target_include_directories(legged_nmpc_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_include_directories(legged_nmpc_core SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS}
-  ${SUITESPARSE_INCLUDE_DIR})
+target_include_directories(legged_nmpc_core SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(legged_nmpc_core
   PUBLIC Eigen3::Eigen Threads::Threads yaml-cpp
-  PRIVATE ${urdfdom_LIBRARIES} ${SUITESPARSE_LIBRARIES})
+  PRIVATE ${urdfdom_LIBRARIES})
 target_compile_definitions(legged_nmpc_core PUBLIC EIGEN_MPL2_ONLY)
 if(LEGGED_NMPC_NATIVE)
   # AVX-512 off even where the CPU has it: with 512-bit packets Eigen's small fixed-size model
-  # code and the 24-wide QP blocks run no faster (measured on this machine: closed loop 3.01x vs
-  # 3.15x real time, SQP iteration full/1 2.98 vs 2.76 ms), and GCC 12 miscompiles nothing but
-  # warns a lot. AVX2 + FMA is what the kernels need.
+  # code and the 24-wide QP blocks run no faster, and GCC 12 warns a lot. AVX2 + FMA is what the
+  # kernels need. PUBLIC: a consumer must compile Eigen with the same vector width (see
+  # cmake/legged_nmpcConfig.cmake.in, legged_nmpc_NATIVE).
   target_compile_options(legged_nmpc_core PUBLIC -march=native -mno-avx512f)
 endif()
 
@@ -131,7 +143,8 @@ file(GLOB_RECURSE LEGGED_NMPC_SIM_SOURCES CONFIGURE_DEPENDS
 set(LEGGED_NMPC_HAVE_SIM OFF)
 if(mujoco_FOUND AND LEGGED_NMPC_SIM_SOURCES)
   set(LEGGED_NMPC_HAVE_SIM ON)
-  add_library(legged_nmpc_sim STATIC ${LEGGED_NMPC_SIM_SOURCES})
+  add_library(legged_nmpc_sim STATIC ${LEGGED_NMPC_SIM_SOURCES}
+    ${LEGGED_NMPC_CLOSED_LOOP_SOURCES})
   add_library(legged_nmpc::sim ALIAS legged_nmpc_sim)
   set_target_properties(legged_nmpc_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME legged_nmpc_sim)
   target_link_libraries(legged_nmpc_sim PUBLIC legged_nmpc_core mujoco::mujoco)
@@ -149,6 +162,11 @@ else()
   set(LEGGED_NMPC_HAVE_RECORD OFF)
   list(FILTER LEGGED_NMPC_APP_SOURCES EXCLUDE REGEX "/record\\.cpp$")
   message(STATUS "legged_nmpc_record not built: it needs MuJoCo and GLFW (libglfw3-dev)")
+endif()
+if(NOT LEGGED_NMPC_HAVE_SIM)
+  # The scenario runner (legged_nmpc_run) steps the closed loop in MuJoCo.
+  list(FILTER LEGGED_NMPC_APP_SOURCES EXCLUDE REGEX "/run\\.cpp$")
+  message(STATUS "legged_nmpc_run not built: it needs MuJoCo")
 endif()
 set(LEGGED_NMPC_APPS)
 foreach(_src ${LEGGED_NMPC_APP_SOURCES})
@@ -273,6 +291,21 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/legged_nmpcConfig.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/legged_nmpc)
 
 # ---------------------------------------------------------------------------------------------
+# Test and benchmark support (test/support/): random LQ problems, the automatic-differentiation
+# reference of the dynamics, the SuiteSparse KKT reference of the QP. Oracles for the suites,
+# not part of the installed library: SuiteSparse is a test dependency only.
+if(LEGGED_NMPC_BUILD_TESTS OR LEGGED_NMPC_BUILD_BENCHMARKS)
+  file(GLOB LEGGED_NMPC_TESTING_SOURCES CONFIGURE_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/test/support/src/*.cpp)
+  add_library(legged_nmpc_testing STATIC ${LEGGED_NMPC_TESTING_SOURCES})
+  target_include_directories(legged_nmpc_testing PUBLIC
+    ${CMAKE_CURRENT_SOURCE_DIR}/test/support/include)
+  target_include_directories(legged_nmpc_testing SYSTEM PRIVATE ${SUITESPARSE_INCLUDE_DIR})
+  target_link_libraries(legged_nmpc_testing PUBLIC legged_nmpc_core
+    PRIVATE ${SUITESPARSE_LIBRARIES})
+endif()
+
+# ---------------------------------------------------------------------------------------------
 # Tests: test/<area>/<name>_test.cpp -> one gtest executable each, cases registered with ctest.
 if(LEGGED_NMPC_BUILD_TESTS)
   enable_testing()
@@ -280,6 +313,7 @@ if(LEGGED_NMPC_BUILD_TESTS)
   include(GoogleTest)
   file(GLOB_RECURSE LEGGED_NMPC_TEST_SOURCES CONFIGURE_DEPENDS
     ${CMAKE_CURRENT_SOURCE_DIR}/test/*_test.cpp)
+  list(FILTER LEGGED_NMPC_TEST_SOURCES EXCLUDE REGEX "/test/support/")
   list(FILTER LEGGED_NMPC_TEST_SOURCES EXCLUDE REGEX "/test/consumer/")
   list(FILTER LEGGED_NMPC_TEST_SOURCES EXCLUDE REGEX "/test/ros/")
   foreach(_src ${LEGGED_NMPC_TEST_SOURCES})
@@ -289,15 +323,9 @@ if(LEGGED_NMPC_BUILD_TESTS)
     set(_target test_${_area}_${_name})
     add_executable(${_target} ${_src})
     target_include_directories(${_target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test
-      ${urdfdom_INCLUDE_DIRS} ${SUITESPARSE_INCLUDE_DIR})
-    target_link_libraries(${_target} PRIVATE legged_nmpc_core GTest::gtest_main
-      ${urdfdom_LIBRARIES} yaml-cpp ${SUITESPARSE_LIBRARIES})
-    if(mujoco_FOUND)
-      target_link_libraries(${_target} PRIVATE mujoco::mujoco)
-    endif()
-    if(LEGGED_NMPC_HAVE_SIM)
-      target_link_libraries(${_target} PRIVATE legged_nmpc_sim)
-    endif()
+      ${urdfdom_INCLUDE_DIRS})
+    target_link_libraries(${_target} PRIVATE legged_nmpc_testing legged_nmpc_sim
+      GTest::gtest_main ${urdfdom_LIBRARIES} yaml-cpp)
     target_compile_definitions(${_target} PRIVATE
       LEGGED_NMPC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
       LEGGED_NMPC_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
@@ -337,12 +365,9 @@ if(LEGGED_NMPC_BUILD_BENCHMARKS)
   if(benchmark_FOUND AND LEGGED_NMPC_BENCH_SOURCES)
     add_executable(legged_nmpc_bench ${LEGGED_NMPC_BENCH_SOURCES})
     target_include_directories(legged_nmpc_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench
-      ${urdfdom_INCLUDE_DIRS} ${SUITESPARSE_INCLUDE_DIR})
-    target_link_libraries(legged_nmpc_bench PRIVATE legged_nmpc_core benchmark::benchmark_main
-      ${urdfdom_LIBRARIES} yaml-cpp ${SUITESPARSE_LIBRARIES})
-    if(mujoco_FOUND)
-      target_link_libraries(legged_nmpc_bench PRIVATE mujoco::mujoco)
-    endif()
+      ${urdfdom_INCLUDE_DIRS})
+    target_link_libraries(legged_nmpc_bench PRIVATE legged_nmpc_testing
+      benchmark::benchmark_main ${urdfdom_LIBRARIES} yaml-cpp)
     if(LEGGED_NMPC_HAVE_SIM)
       target_link_libraries(legged_nmpc_bench PRIVATE legged_nmpc_sim)
     endif()

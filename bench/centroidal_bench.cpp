@@ -12,7 +12,7 @@
 #include "legged_nmpc/model/leg_frames.h"
 #include "legged_nmpc/model/robot_model.h"
 #include "legged_nmpc/ocp/centroidal_dynamics.h"
-#include "legged_nmpc/ocp/centroidal_dynamics_reference.h"
+#include "legged_nmpc/testing/centroidal_dynamics_reference.h"
 #include "legged_nmpc/ocp/locomotion_problem.h"
 
 namespace legged_nmpc {

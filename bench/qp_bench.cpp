@@ -7,9 +7,9 @@
 #include <benchmark/benchmark.h>
 
 #include "bench_common.h"
-#include "legged_nmpc/solver/random_lq_problem.h"
+#include "legged_nmpc/testing/random_lq_problem.h"
 #include "legged_nmpc/solver/riccati_solver.h"
-#include "legged_nmpc/solver/sparse_kkt_solver.h"
+#include "legged_nmpc/testing/sparse_kkt_solver.h"
 
 namespace legged_nmpc {
 namespace {

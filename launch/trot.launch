@@ -28,15 +28,15 @@
   <param name="/use_sim_time" value="true"/>
   <include file="$(find legged_nmpc)/launch/description.launch"/>
 
-  <node pkg="legged_nmpc" type="mujoco_sim" name="mujoco_sim" required="true" output="screen">
+  <node pkg="legged_nmpc" type="mujoco_sim_node" name="mujoco_sim" required="true" output="screen">
     <param name="pacing" value="$(arg pacing)"/>
     <param name="sensor_noise" value="$(arg sensor_noise)"/>
   </node>
-  <node pkg="legged_nmpc" type="wbc" name="wbc" required="true" output="screen">
+  <node pkg="legged_nmpc" type="wbc_node" name="wbc" required="true" output="screen">
     <param name="pacing" value="$(arg pacing)"/>
     <param name="estimator" type="str" value="$(arg estimator)"/>
   </node>
-  <node pkg="legged_nmpc" type="mpc" name="mpc" required="$(arg mpc_required)" output="screen">
+  <node pkg="legged_nmpc" type="mpc_node" name="mpc" required="$(arg mpc_required)" output="screen">
     <param name="pacing" value="$(arg pacing)"/>
     <param name="gait" value="$(arg gait)"/>
     <param name="vx" value="$(arg vx)"/>

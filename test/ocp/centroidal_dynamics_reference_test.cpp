@@ -1,6 +1,6 @@
 // The analytic CentroidalDynamics against its straightforward twin built on the rigid-body
 // model's algorithms: equal values, and analytic Jacobians equal to the AD Jacobians of the twin.
-#include "legged_nmpc/ocp/centroidal_dynamics_reference.h"
+#include "legged_nmpc/testing/centroidal_dynamics_reference.h"
 
 #include <gtest/gtest.h>
 

@@ -5,7 +5,7 @@
 #include <array>
 #include <random>
 
-#include "legged_nmpc/solver/random_lq_problem.h"
+#include "legged_nmpc/testing/random_lq_problem.h"
 
 namespace legged_nmpc {
 namespace {

@@ -3,7 +3,7 @@
 /// definite R, the trot's equality pattern, full-row-rank D, A near the identity), and it is
 /// deterministic per seed.
 
-#include "legged_nmpc/solver/random_lq_problem.h"
+#include "legged_nmpc/testing/random_lq_problem.h"
 
 #include <gtest/gtest.h>
 

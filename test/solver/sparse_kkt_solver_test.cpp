@@ -1,11 +1,11 @@
-#include "legged_nmpc/solver/sparse_kkt_solver.h"
+#include "legged_nmpc/testing/sparse_kkt_solver.h"
 
 #include <gtest/gtest.h>
 
 #include <limits>
 #include <random>
 
-#include "legged_nmpc/solver/random_lq_problem.h"
+#include "legged_nmpc/testing/random_lq_problem.h"
 #include "solver/lq_test_utils.h"
 
 namespace legged_nmpc {

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "allocation_counter.h"
-#include "legged_nmpc/solver/random_lq_problem.h"
-#include "legged_nmpc/solver/sparse_kkt_solver.h"
+#include "legged_nmpc/testing/random_lq_problem.h"
+#include "legged_nmpc/testing/sparse_kkt_solver.h"
 #include "solver/sqp_test_problems.h"
 
 namespace legged_nmpc {

@@ -1,4 +1,4 @@
-/// @file mpc.cpp
+/// @file mpc_node.cpp
 /// ROS node `mpc`: a thin shell around legged_nmpc::Mpc (the real-time-iteration MPC of the
 /// scenario runner), run in its own thread.
 ///

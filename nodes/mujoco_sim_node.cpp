@@ -1,4 +1,4 @@
-/// @file mujoco_sim.cpp
+/// @file mujoco_sim_node.cpp
 /// ROS node `mujoco_sim`: a thin shell around legged_nmpc::MujocoSim (the simulator of the
 /// scenario runner). It owns the simulated time and publishes it on /clock; the other nodes run
 /// with use_sim_time.

@@ -1,7 +1,7 @@
 /// @file sparse_kkt_solver.cpp
 /// UMFPACK-based reference solver (see sparse_kkt_solver.h). SuiteSparse stays in this file.
 
-#include "legged_nmpc/solver/sparse_kkt_solver.h"
+#include "legged_nmpc/testing/sparse_kkt_solver.h"
 
 #include <umfpack.h>
 

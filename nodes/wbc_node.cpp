@@ -1,4 +1,4 @@
-/// @file wbc.cpp
+/// @file wbc_node.cpp
 /// ROS node `wbc`: a thin shell around legged_nmpc::StateEstimator and
 /// legged_nmpc::WholeBodyController, the robot's 1 kHz loop. On every sensor sample (`sensors`,
 /// legged_nmpc/SensorData from mujoco_sim, 1 kHz sim time), as runner/closed_loop.h does:
