@@ -10,6 +10,8 @@
 #include <memory>
 #include <utility>
 
+#include "legged_nmpc/ocp/locomotion_problem.h"
+#include "legged_nmpc/ocp/reference_generator.h"
 #include "ocp/locomotion_test_setup.h"
 
 namespace legged_nmpc {

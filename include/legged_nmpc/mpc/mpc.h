@@ -27,31 +27,29 @@
 /// ever was one; the WBC judges its age).
 
 #include <Eigen/Core>
-#include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <exception>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "legged_nmpc/model/leg_frames.h"
-#include "legged_nmpc/model/robot_model.h"
 #include "legged_nmpc/mpc/mpc_settings.h"
 #include "legged_nmpc/mpc/policy.h"
-#include "legged_nmpc/mpc/warm_start.h"
 #include "legged_nmpc/ocp/command_ramp.h"
+#include "legged_nmpc/ocp/contact_flags.h"
 #include "legged_nmpc/ocp/gait.h"
 #include "legged_nmpc/ocp/gait_schedule.h"
-#include "legged_nmpc/ocp/locomotion_problem.h"
 #include "legged_nmpc/ocp/mode_schedule.h"
-#include "legged_nmpc/ocp/reference_generator.h"
+#include "legged_nmpc/ocp/state_input_layout.h"
 #include "legged_nmpc/ocp/task_settings.h"
 #include "legged_nmpc/solver/sqp_result.h"
-#include "legged_nmpc/solver/sqp_settings.h"
-#include "legged_nmpc/solver/sqp_solver.h"
 
 namespace legged_nmpc {
+
+// Held by reference or behind a pointer only (src/mpc/mpc.cpp includes them): users of
+// problem() include legged_nmpc/ocp/locomotion_problem.h themselves.
+struct LegFrames;
+class LocomotionProblem;
+class RobotModel;
+class SqpSolver;
 
 /// Outcome of an Mpc call.
 enum class MpcStatus {
@@ -103,25 +101,8 @@ class Mpc {
   /// Allocates everything. Throws std::invalid_argument for invalid settings or an unknown
   /// initial gait.
   Mpc(const RobotModel& model, const LegFrames& legs, const TaskSettings& task,
-      const GaitLibrary& gaits, const MpcSettings& settings, double start_time = 0.0)
-      : settings_((settings.validate(), settings)),
-        task_(withDynamics(task, settings.dynamics)),
-        problem_(std::make_unique<LocomotionProblem>(model, legs, task_)),
-        solver_(std::make_unique<SqpSolver>(
-            *problem_, sqpSettings(settings.sqp_iterations, settings))),
-        initial_solver_(std::make_unique<SqpSolver>(
-            *problem_, sqpSettings(settings.initial_sqp_iterations, settings))),
-        gaits_(gaits, settings.initial_gait, start_time, settings.gait_switch_lead_time),
-        policy_(problem_->horizon()) {
-    const int n = problem_->horizon();
-    modes_.reserve(64);
-    times_.assign(static_cast<std::size_t>(n) + 1, 0.0);
-    contacts_.assign(static_cast<std::size_t>(n), ContactFlags::stance());
-    x_guess_.assign(static_cast<std::size_t>(n) + 1, Eigen::VectorXd::Zero(kStateDim));
-    u_guess_.assign(static_cast<std::size_t>(n), Eigen::VectorXd::Zero(kInputDim));
-    x0_ = Eigen::VectorXd::Zero(kStateDim);
-    last_error_.reserve(256);
-  }
+      const GaitLibrary& gaits, const MpcSettings& settings, double start_time = 0.0);
+  ~Mpc();
 
   Mpc(const Mpc&) = delete;
   Mpc& operator=(const Mpc&) = delete;
@@ -130,106 +111,21 @@ class Mpc {
   /// to the task's command limits (kCommandClamped if it had to be). From the next update on
   /// the tracked command approaches it with settings().command_acceleration (trackedCommand()).
   /// A non-finite component → kInvalidCommand and the previous command stays.
-  MpcStatus setCommand(const VelocityCommand& command) {
-    if (!std::isfinite(command.forward) || !std::isfinite(command.lateral) ||
-        !std::isfinite(command.yaw_rate)) {
-      last_error_ = "setCommand: non-finite command component; the previous command is kept";
-      return MpcStatus::kInvalidCommand;
-    }
-    command_ = ReferenceGenerator::clamp(command, task_.commands);
-    const bool clamped = command_.forward != command.forward ||
-                         command_.lateral != command.lateral ||
-                         command_.yaw_rate != command.yaw_rate;
-    return clamped ? MpcStatus::kCommandClamped : MpcStatus::kOk;
-  }
+  MpcStatus setCommand(const VelocityCommand& command);
 
   /// Requests gait @p name at time @p t (switches at the first cycle boundary of the running
   /// gait at or after t + settings().gait_switch_lead_time, GaitSchedule::requestGait); the
   /// switch time goes to @p switch_time if given. Unknown name →
   /// kUnknownGait with lastError() naming the known gaits; a time before the clock's start or
   /// not finite → kInvalidRequest. Nothing changes on an error.
-  MpcStatus requestGait(const std::string& name, double t, double* switch_time = nullptr) {
-    if (!gaits_.library().contains(name)) {
-      last_error_ = "unknown gait '" + name + "'; known gaits:";
-      for (const std::string& known : gaits_.library().names()) last_error_ += " " + known;
-      return MpcStatus::kUnknownGait;
-    }
-    if (!std::isfinite(t)) {
-      last_error_ = "requestGait: time is not finite";
-      return MpcStatus::kInvalidRequest;
-    }
-    try {
-      const double ts = gaits_.requestGait(name, t);
-      if (switch_time != nullptr) *switch_time = ts;
-    } catch (const std::exception& e) {
-      last_error_ = e.what();
-      return MpcStatus::kInvalidRequest;
-    }
-    return MpcStatus::kOk;
-  }
+  MpcStatus requestGait(const std::string& name, double t, double* switch_time = nullptr);
 
   /// One MPC update at time @p t (s) from the measured OCP state @p s_measured (24, see
   /// state_input_layout.h; WholeBodyController::measuredState computes it). Returns the policy
   /// (the new one on success, the previous one otherwise; see info().status). The guess is the
   /// previous plan shifted to t, or — before the first success, after resetWarmStart(), or when
   /// the previous plan ended before t — the standing guess solved with initial_sqp_iterations.
-  const Policy& update(double t, const StateVector& s_measured) {
-    const auto start = std::chrono::steady_clock::now();
-    info_.time = t;
-    ++info_.updates;
-    info_.solve_ms = 0.0;
-    info_.sqp_iterations = 0;
-    if (!std::isfinite(t) || !s_measured.allFinite()) {
-      info_.status = MpcStatus::kNonFiniteState;
-      info_.update_ms = msSince(start);
-      return policy_;
-    }
-    // The time since the previous update (0 at the first; a clock that went back holds).
-    const double dt = has_update_time_ ? std::max(0.0, t - last_update_time_) : 0.0;
-    last_update_time_ = t;
-    has_update_time_ = true;
-    tracked_command_ = rampToward(tracked_command_, command_, settings_.command_acceleration, dt);
-    estimateExternalForce(t, s_measured);
-    try {
-      gaits_.modeSchedule(t, t + task_.horizon, &modes_);
-      problem_->setup(t, s_measured, modes_,
-                      CommandRamp{tracked_command_, command_, settings_.command_acceleration});
-      const int n = problem_->horizon();
-      for (int k = 0; k <= n; ++k) times_[static_cast<std::size_t>(k)] = problem_->nodeTime(k);
-      for (int k = 0; k < n; ++k) contacts_[static_cast<std::size_t>(k)] = problem_->contactFlags(k);
-      SqpSolver* solver = solver_.get();
-      // A plan that ended before t (updates failed for a whole horizon) says nothing about the
-      // new one: shifting it would extrapolate its last state over the whole horizon.
-      if (policy_.valid && t < policy_.endTime()) {
-        shiftGuess(policy_, times_, contacts_, problem_->mass(),
-                   ReferenceGenerator::kGravityAcceleration, &x_guess_, &u_guess_);
-      } else {
-        problem_->standingGaitGuess(s_measured, &x_guess_, &u_guess_);
-        solver = initial_solver_.get();
-      }
-      x0_ = s_measured;
-      const SqpResult& result = solver->solve(x0_, x_guess_, u_guess_);
-      info_.sqp_status = result.status;
-      info_.sqp_iterations = result.iterations;
-      info_.solve_ms = result.total_ms;
-      info_.cost = result.cost;
-      info_.constraint_violation = result.constraint_violation;
-      if (isUsable(result.status)) {
-        fillPolicy(result);
-        info_.status = MpcStatus::kOk;
-      } else {
-        info_.status = MpcStatus::kSolverFailed;
-        ++info_.failures;
-      }
-    } catch (const std::exception&) {
-      // Not expected (setup throws only for a non-finite t and accelerations that are not
-      // > 0, both checked before); never propagate.
-      info_.status = MpcStatus::kInternalError;
-      ++info_.failures;
-    }
-    info_.update_ms = msSince(start);
-    return policy_;
-  }
+  const Policy& update(double t, const StateVector& s_measured);
 
   /// The current policy (valid once an update succeeded).
   const Policy& policy() const { return policy_; }
@@ -264,55 +160,9 @@ class Mpc {
   // the plan lacked is about m e / τ. The estimate adds settings.external_force_estimate.gain
   // of it per update (the plans include the estimate, so this is a first-order filter toward
   // the true force), clamped per axis; the OCP's dynamics and input reference use it.
-  void estimateExternalForce(double t, const StateVector& s_measured) {
-    const ExternalForceEstimate& est = settings_.external_force_estimate;
-    const double gain = est.gain, max_xy = est.max_horizontal, max_z = est.max_vertical;
-    if (gain > 0.0 && policy_.valid) {
-      const double age = t - policy_.startTime();
-      if (age > 1e-6 && t <= policy_.endTime()) {
-        policy_.evaluate(t, &sample_);
-        const Eigen::Vector3d e = s_measured.segment<3>(state_index::kComVelocity) -
-                                  sample_.x.segment<3>(state_index::kComVelocity);
-        const Eigen::Vector3d bound(max_xy, max_xy, max_z);
-        external_force_ += gain * problem_->mass() / age * e;
-        external_force_ = external_force_.cwiseMin(bound).cwiseMax(-bound);
-      }
-    }
-    problem_->setExternalForce(external_force_);
-  }
+  void estimateExternalForce(double t, const StateVector& s_measured);
 
-  static TaskSettings withDynamics(TaskSettings task, CentroidalModelKind kind) {
-    task.centroidal_model = kind;
-    return task;
-  }
-  static SqpSettings sqpSettings(int iterations, const MpcSettings& settings) {
-    SqpSettings s;
-    s.max_iterations = iterations;
-    s.num_threads = settings.num_threads;
-    s.use_feedback_policy = settings.feedback_gains;
-    s.verbose = false;
-    return s;
-  }
-  static double msSince(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-        .count();
-  }
-
-  void fillPolicy(const SqpResult& result) {
-    const int n = problem_->horizon();
-    for (int k = 0; k <= n; ++k) {
-      const auto i = static_cast<std::size_t>(k);
-      policy_.times[i] = times_[i];
-      policy_.states[i] = result.x[i];
-    }
-    for (int k = 0; k < n; ++k) {
-      const auto i = static_cast<std::size_t>(k);
-      policy_.inputs[i] = result.u[i];
-      if (settings_.feedback_gains) policy_.gains[i] = result.K[i];  // else zero, as built
-      policy_.contacts[i] = contacts_[i];
-    }
-    policy_.valid = true;
-  }
+  void fillPolicy(const SqpResult& result);
 
   MpcSettings settings_;
   TaskSettings task_;
