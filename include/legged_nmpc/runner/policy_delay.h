@@ -14,9 +14,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
-#include <string>
-#include <utility>
 #include <vector>
 
 #include "legged_nmpc/mpc/policy.h"
@@ -27,15 +24,7 @@ namespace legged_nmpc {
 class PolicyDelay {
  public:
   /// Storage for policies of @p horizon intervals and up to @p max_pending (≥ 1) in flight.
-  explicit PolicyDelay(int horizon, int max_pending = 1) : active_(horizon) {
-    if (max_pending < 1) {
-      throw std::invalid_argument("PolicyDelay: max_pending must be >= 1, got " +
-                                  std::to_string(max_pending));
-    }
-    slots_.reserve(static_cast<std::size_t>(max_pending));
-    for (int i = 0; i < max_pending; ++i) slots_.emplace_back(horizon);
-    release_.assign(static_cast<std::size_t>(max_pending), 0);
-  }
+  explicit PolicyDelay(int horizon, int max_pending = 1);
 
   /// Slots a loop needs so that no solve is dropped: one per MPC period that fits into the
   /// latency, plus one.
@@ -46,34 +35,12 @@ class PolicyDelay {
 
   /// A policy solved at control step @p step that becomes usable @p delay_steps (≥ 0) later;
   /// with 0 it is active at once (and everything still in flight is dropped: it is older).
-  void submit(const Policy& policy, long step, long delay_steps) {
-    if (delay_steps <= 0) {
-      active_ = policy;
-      count_ = 0;
-      return;
-    }
-    long release = step + delay_steps;
-    if (count_ > 0) release = std::max(release, release_[slot(count_ - 1)]);
-    if (count_ == capacity()) --count_;  // full: the newest pending one is replaced
-    const std::size_t s = slot(count_);
-    slots_[s] = policy;
-    release_[s] = release;
-    ++count_;
-  }
+  void submit(const Policy& policy, long step, long delay_steps);
 
   /// Activates the newest pending policy whose release step has come and drops the older ones
   /// (call once per step, before submit() of the same step). Returns true if the active policy
   /// changed.
-  bool advance(long step) {
-    bool changed = false;
-    while (count_ > 0 && release_[head_] <= step) {
-      std::swap(active_, slots_[head_]);  // no copy of the gains; the slot is free now
-      head_ = (head_ + 1) % slots_.size();
-      --count_;
-      changed = true;
-    }
-    return changed;
-  }
+  bool advance(long step);
 
   /// The policy the controller uses now (invalid until the first release).
   const Policy& active() const { return active_; }
