@@ -13,7 +13,9 @@
 #include <vector>
 
 #include "legged_nmpc/model/robot_data.h"
+#include "legged_nmpc/mpc/mpc.h"
 #include "legged_nmpc/runner/plan_geometry.h"
+#include "legged_nmpc/sim/mujoco_sim.h"
 
 namespace legged_nmpc {
 

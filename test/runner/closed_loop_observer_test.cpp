@@ -8,6 +8,7 @@
 #include <string>
 
 #include "legged_nmpc/runner/closed_loop.h"
+#include "legged_nmpc/sim/mujoco_sim.h"
 
 namespace legged_nmpc {
 namespace {

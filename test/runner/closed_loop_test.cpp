@@ -13,6 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "legged_nmpc/runner/settings_check.h"
+#include "legged_nmpc/sim/mujoco_sim.h"
+
 namespace legged_nmpc {
 namespace {
 

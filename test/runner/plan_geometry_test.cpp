@@ -10,6 +10,7 @@
 
 #include "legged_nmpc/runner/closed_loop.h"
 #include "legged_nmpc/runner/plan_geometry.h"
+#include "legged_nmpc/sim/mujoco_sim.h"
 
 namespace legged_nmpc {
 namespace {
