@@ -53,35 +53,26 @@
 #include <vector>
 
 #include "conversions.h"
+#include "diagnostics.h"
 #include "node_main.h"
 #include "mpc_markers.h"
 #include "legged_nmpc/control/wbc_settings.h"
-#include "legged_nmpc/control/whole_body_controller.h"
 #include "legged_nmpc/model/leg_frames.h"
+#include "legged_nmpc/model/robot_data.h"
 #include "legged_nmpc/model/robot_model.h"
 #include "legged_nmpc/mpc/mpc.h"
 #include "legged_nmpc/mpc/mpc_settings.h"
 #include "legged_nmpc/runner/settings_check.h"
 #include "legged_nmpc/ocp/gait.h"
+#include "legged_nmpc/ocp/measured_state.h"
 #include "legged_nmpc/ocp/task_settings.h"
+#include "legged_nmpc/sim/sim_settings.h"
 
 namespace legged_nmpc {
 namespace {
 
-constexpr double kDt = 0.001;  // the simulator's step
+constexpr double kDt = kControlTimestep;  // the simulator's step
 
-diagnostic_msgs::KeyValue keyValue(const std::string& key, const std::string& value) {
-  diagnostic_msgs::KeyValue kv;
-  kv.key = key;
-  kv.value = value;
-  return kv;
-}
-
-std::string format(const char* fmt, double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), fmt, x);
-  return buf;
-}
 
 class MpcNode {
  public:
@@ -100,8 +91,8 @@ class MpcNode {
     const std::string mpc_yaml = pnh.param<std::string>("mpc_yaml", config + "mpc.yaml");
     const std::string wbc_yaml = pnh.param<std::string>("wbc_yaml", config + "wbc.yaml");
     const MpcSettings settings = loadMpcSettings(mpc_yaml);
-    // The WBC settings serve measuredState() (same workspace code as the wbc node) and the
-    // check that the MPC's policies reach the wbc node before they go stale.
+    // The WBC settings serve the check that the MPC's policies reach the wbc node before they
+    // go stale.
     const WbcSettings wbc_settings = loadWbcSettings(wbc_yaml);
     checkSettingsFitTogether(settings, wbc_settings, gaits, mpc_yaml, wbc_yaml,
                              pnh.param<std::string>("gaits_yaml", config + "gaits.yaml"));
@@ -115,11 +106,11 @@ class MpcNode {
     stand_time_ = pnh.param("stand_time", 0.5);
     marker_period_ = pnh.param("marker_period", 0.1);
     send_gains_ = pnh.param("send_gains", settings.feedback_gains);
-    period_ = std::max<long>(1, std::lround(1.0 / (settings.rate_hz * kDt)));
+    period_ = settings.periodSteps(kDt);
 
     model_ = std::make_unique<RobotModel>(loadRobotModel(legs_));
     mpc_ = std::make_unique<Mpc>(*model_, legs_, task, gaits, settings, 0.0);
-    wbc_ = std::make_unique<WholeBodyController>(*model_, legs_, wbc_settings);
+    data_ = std::make_unique<RobotData>(*model_);
     MpcMarkerSettings marker_settings;
     marker_settings.friction_coefficient = task.friction_cone.friction_coefficient;
     markers_ = std::make_unique<MpcMarkers>(*model_, marker_settings);
@@ -263,8 +254,8 @@ class MpcNode {
     }
     const Policy* policy = nullptr;
     try {
-      const StateVector& s = wbc_->measuredState(q_, v_);
-      policy = &mpc_->update(t, s);
+      measuredCentroidalState(*model_, *data_, q_, v_, &s_);
+      policy = &mpc_->update(t, s_);
     } catch (const std::exception& e) {
       ROS_ERROR_THROTTLE(1.0, "mpc: %s", e.what());
       policy = &mpc_->policy();
@@ -318,26 +309,26 @@ class MpcNode {
     st.values.push_back(keyValue("status", to_string(info.status)));
     st.values.push_back(keyValue("sqp_status", to_string(info.sqp_status)));
     st.values.push_back(keyValue("iterations", std::to_string(info.sqp_iterations)));
-    st.values.push_back(keyValue("theta", format("%.3e", info.constraint_violation)));
-    st.values.push_back(keyValue("cost", format("%.6g", info.cost)));
-    st.values.push_back(keyValue("solve_ms", format("%.3f", info.solve_ms)));
-    st.values.push_back(keyValue("solve_ms_p50", format("%.3f", quantile(0.5))));
-    st.values.push_back(keyValue("solve_ms_p99", format("%.3f", quantile(0.99))));
+    st.values.push_back(keyValue("theta", formatNumber("%.3e", info.constraint_violation)));
+    st.values.push_back(keyValue("cost", formatNumber("%.6g", info.cost)));
+    st.values.push_back(keyValue("solve_ms", formatNumber("%.3f", info.solve_ms)));
+    st.values.push_back(keyValue("solve_ms_p50", formatNumber("%.3f", quantile(0.5))));
+    st.values.push_back(keyValue("solve_ms_p99", formatNumber("%.3f", quantile(0.99))));
     st.values.push_back(keyValue("updates", std::to_string(info.updates)));
     st.values.push_back(keyValue("failures", std::to_string(info.failures)));
     st.values.push_back(keyValue("gait", gait_));
     const VelocityCommand& c = mpc_->command();
-    st.values.push_back(keyValue("command", format("%.3f", c.forward) + " " +
-                                                format("%.3f", c.lateral) + " " +
-                                                format("%.3f", c.yaw_rate)));
+    st.values.push_back(keyValue("command", formatNumber("%.3f", c.forward) + " " +
+                                                formatNumber("%.3f", c.lateral) + " " +
+                                                formatNumber("%.3f", c.yaw_rate)));
     const VelocityCommand& tc = mpc_->trackedCommand();
-    st.values.push_back(keyValue("tracked_command", format("%.3f", tc.forward) + " " +
-                                                        format("%.3f", tc.lateral) + " " +
-                                                        format("%.3f", tc.yaw_rate)));
+    st.values.push_back(keyValue("tracked_command", formatNumber("%.3f", tc.forward) + " " +
+                                                        formatNumber("%.3f", tc.lateral) + " " +
+                                                        formatNumber("%.3f", tc.yaw_rate)));
     const Eigen::Vector3d& f_ext = mpc_->externalForce();
-    st.values.push_back(keyValue("external_force", format("%.1f", f_ext.x()) + " " +
-                                                       format("%.1f", f_ext.y()) + " " +
-                                                       format("%.1f", f_ext.z())));
+    st.values.push_back(keyValue("external_force", formatNumber("%.1f", f_ext.x()) + " " +
+                                                       formatNumber("%.1f", f_ext.y()) + " " +
+                                                       formatNumber("%.1f", f_ext.z())));
     st.values.push_back(keyValue("rejected_cmd_vel", std::to_string(rejected_cmd_vel_.load())));
     array.status.push_back(st);
     diag_pub_.publish(array);
@@ -347,7 +338,8 @@ class MpcNode {
   LegFrames legs_;
   std::unique_ptr<RobotModel> model_;
   std::unique_ptr<Mpc> mpc_;
-  std::unique_ptr<WholeBodyController> wbc_;
+  std::unique_ptr<RobotData> data_;  // workspace of measuredCentroidalState
+  StateVector s_ = StateVector::Zero();
   std::unique_ptr<MpcMarkers> markers_;
   long period_ = 10;
   long last_tick_ = -1;

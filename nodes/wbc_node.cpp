@@ -76,6 +76,7 @@
 #include <vector>
 
 #include "conversions.h"
+#include "diagnostics.h"
 #include "node_main.h"
 #include "legged_nmpc/control/wbc_settings.h"
 #include "legged_nmpc/control/whole_body_controller.h"
@@ -85,20 +86,15 @@
 #include "legged_nmpc/model/robot_model.h"
 #include "legged_nmpc/mpc/mpc_settings.h"
 #include "legged_nmpc/mpc/policy.h"
+#include "legged_nmpc/sim/sim_settings.h"
 
 namespace legged_nmpc {
 namespace {
 
-constexpr double kDt = 0.001;  // the simulator's step (the sample stamps are multiples of it)
+constexpr double kDt = kControlTimestep;  // the simulator's step (sample stamps are multiples)
 
 long stepOf(const ros::Time& t) { return std::lround(t.toSec() / kDt); }
 
-diagnostic_msgs::KeyValue keyValue(const std::string& key, const std::string& value) {
-  diagnostic_msgs::KeyValue kv;
-  kv.key = key;
-  kv.value = value;
-  return kv;
-}
 
 class WbcNode {
  public:
@@ -126,7 +122,7 @@ class WbcNode {
       }
     }
     kind_ = estimator_settings.kind;
-    mpc_period_ = std::max<long>(1, std::lround(1.0 / (mpc_settings.rate_hz * kDt)));
+    mpc_period_ = mpc_settings.periodSteps(kDt);
     latency_steps_ = std::llround(mpc_settings.latency_ms * 1e-3 / kDt);
     policy_wait_timeout_ = pnh.param("policy_wait_timeout", 5.0);
     first_policy_timeout_ = pnh.param("first_policy_timeout", 120.0);

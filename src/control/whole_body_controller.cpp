@@ -15,6 +15,7 @@
 #include "legged_nmpc/model/kinematics.h"
 #include "legged_nmpc/model/leg_frames.h"
 #include "legged_nmpc/model/rnea.h"
+#include "legged_nmpc/ocp/measured_state.h"
 
 namespace legged_nmpc {
 
@@ -72,13 +73,7 @@ void WholeBodyController::checkArguments(const Eigen::VectorXd& q,
 
 void WholeBodyController::computeMeasuredState(const Eigen::VectorXd& q,
                                                const Eigen::VectorXd& v) {
-  const Vector6Tpl<double>& h = centroidalMomentum(model_, data_, q, v);
-  const double m = model_.totalMass();
-  s_meas_.segment<3>(state_index::kComVelocity) = h.head<3>() / m;
-  s_meas_.segment<3>(state_index::kAngularMomentum) = h.tail<3>() / m;
-  s_meas_.segment<3>(state_index::kBasePosition) = q.head<3>();
-  s_meas_.segment<3>(state_index::kBaseOrientation) = q.segment<3>(3);
-  s_meas_.segment<kNumJoints>(state_index::kJointPositions) = q.tail<kNumJoints>();
+  measuredCentroidalState(model_, data_, q, v, &s_meas_);
 }
 
 // kOk, or why the policy cannot be used at t.

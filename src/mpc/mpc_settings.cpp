@@ -3,6 +3,7 @@
 
 #include "legged_nmpc/mpc/mpc_settings.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -84,6 +85,10 @@ double positive(const ConfigNode& node, const std::string& key, const std::strin
 }
 
 }  // namespace
+
+long MpcSettings::periodSteps(double dt) const {
+  return std::max<long>(1, std::lround(1.0 / (rate_hz * dt)));
+}
 
 MpcSettings loadMpcSettings(const ConfigNode& node) {
   node.expectKeys({"rate_hz", "sqp_iterations", "initial_sqp_iterations", "num_threads",

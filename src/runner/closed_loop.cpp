@@ -30,15 +30,10 @@ double frictionMargin(const SimContacts& contacts, double mu) {
   return margin;
 }
 
-// Control steps between MPC updates (at least 1).
-long mpcPeriodSteps(const ClosedLoopConfig& config, double dt) {
-  return std::max<long>(1, std::lround(1.0 / (config.mpc.rate_hz * dt)));
-}
-
 // Policies the latency model may hold in flight: all solves within a fixed latency; with the
 // measured solve time, up to 4 MPC periods of it.
 int delaySlots(const ClosedLoopConfig& config, double dt) {
-  const long period = mpcPeriodSteps(config, dt);
+  const long period = config.mpc.periodSteps(dt);
   const long delay = config.mpc.latency_mode == LatencyMode::kMeasured
                          ? 4 * period
                          : PolicyDelay::steps(config.mpc.latency_ms * 1e-3, dt);
@@ -123,7 +118,7 @@ ClosedLoopResult ClosedLoop::run(const std::string& out_dir, ClosedLoopObserver*
   const Scenario& sc = config_.scenario;
   const double dt = sim_->timestep();
   const long total_steps = std::lround(sc.duration / dt);
-  const long mpc_period = mpcPeriodSteps(config_, dt);
+  const long mpc_period = config_.mpc.periodSteps(dt);
   const long fixed_delay = PolicyDelay::steps(config_.mpc.latency_ms * 1e-3, dt);
   const bool measured_latency = config_.mpc.latency_mode == LatencyMode::kMeasured;
 

@@ -105,6 +105,9 @@ struct MpcSettings {
   /// acceptance scenario standing; 0.1 behaves the same.
   ExternalForceEstimate external_force_estimate;
 
+  /// Control steps of length @p dt (s) between two MPC updates: round(1 / (rate_hz dt)), at
+  /// least 1. The one definition of the MPC period (closed loop, ROS nodes).
+  long periodSteps(double dt) const;
   /// Throws std::invalid_argument naming the first field out of range (rate_hz in (0, 1000],
   /// iterations and threads >= 1, latency_ms >= 0 and finite, initial_gait not empty,
   /// gait_switch_lead_time >= 0 and finite, command_acceleration.linear and .yaw > 0,

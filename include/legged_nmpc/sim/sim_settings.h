@@ -68,6 +68,11 @@ SimNoiseSettings loadSensorModel(const std::string& sensors_yaml);
 /// The same for a node (the root of such a file, or a map inside another file).
 SimNoiseSettings loadSensorModel(const ConfigNode& node);
 
+/// The control step of the whole loop (s): the simulator's time step (the scene MJCF's
+/// <option timestep>), the rate of the WBC and the state estimator, the unit in which the MPC
+/// period, delays and pushes are counted. The ROS nodes' step, and SimSettings' default.
+inline constexpr double kControlTimestep = 0.001;
+
 /// Settings of MujocoSim. Every field has a default; loadSimSettings() overrides any subset.
 struct SimSettings {
   /// The scene MJCF used by MujocoSim(const SimSettings&); relative paths are taken relative to
@@ -75,7 +80,7 @@ struct SimSettings {
   std::string scene_path = "urdf/scene.xml";
   /// The MJCF's <option timestep> must equal this (s); the controller runs at this rate and the
   /// delay/push durations are counted in steps of it. Checked at construction (exact to 1e-12).
-  double expected_timestep = 0.001;
+  double expected_timestep = kControlTimestep;
   /// Sliding friction coefficient of every robot-floor contact. MuJoCo mixes the friction of
   /// the two geoms of a contact (the higher-priority geom's, or the maximum of both), so it is
   /// written into the floor AND into every robot collision geom. Must be > 0.
