@@ -135,8 +135,8 @@ QpStatus RiccatiSolver::recoverSolution(const LqProblem& problem, LqSolution* so
   return QpStatus::kSuccess;
 }
 
-RiccatiSolver::RecoveryScratch RiccatiSolver::makeRecoveryScratch() const {
-  RecoveryScratch r;
+RiccatiSolver::Stages::RecoveryScratch RiccatiSolver::makeRecoveryScratch() const {
+  Stages::RecoveryScratch r;
   r.ux.setZero(nu_max_ + nx_max_);
   r.vec.setZero(nu_max_ + nx_max_);
   r.nu_p.setZero(std::max(nu_max_, 1));
@@ -151,7 +151,7 @@ void RiccatiSolver::recoverCostate(int k, LqSolution* solution) const {
 }
 
 QpStatus RiccatiSolver::recoverStage(const LqProblem& problem, int k, LqSolution* solution,
-                                     RecoveryScratch& ws) const {
+                                     Stages::RecoveryScratch& ws) const {
   LqSolution& sol = *solution;
   const ProjectedStage& ps = projection_.projected(k);
   const LqStage& stage = problem.stage(k);

@@ -440,12 +440,13 @@ TEST(RiccatiSolver, PerStageProjectionOnTwoThreadsMatchesSolve) {
   RiccatiSolver reference(problem.dimensions()), split(problem.dimensions());
   LqSolution a(problem.dimensions()), b(problem.dimensions());
   ASSERT_EQ(reference.solve(problem, &a), QpStatus::kSuccess);
-  ASSERT_EQ(split.checkDimensions(problem), QpStatus::kSuccess);
+  RiccatiSolver::Stages stages = split.stages();
+  ASSERT_EQ(stages.checkDimensions(problem), QpStatus::kSuccess);
   std::vector<QpStatus> status(static_cast<std::size_t>(problem.horizon()), QpStatus::kSuccess);
   auto work = [&](int first) {
-    ProjectionScratch scratch = split.makeProjectionScratch();
+    ProjectionScratch scratch = stages.makeProjectionScratch();
     for (int k = first; k < problem.horizon(); k += 2) {
-      status[static_cast<std::size_t>(k)] = split.projectStage(problem, k, scratch);
+      status[static_cast<std::size_t>(k)] = stages.projectStage(problem, k, scratch);
     }
   };
   std::thread t0(work, 0), t1(work, 1);
@@ -460,12 +461,12 @@ TEST(RiccatiSolver, PerStageProjectionOnTwoThreadsMatchesSolve) {
     EXPECT_EQ(a.nu[k], b.nu[k]) << k;
   }
   EXPECT_EQ(a.dx.back(), b.dx.back());
-  // A rank-deficient stage is reported through reportProjectionFailure.
+  // A rank-deficient stage is reported through reportFailure.
   problem.stage(5).D().row(1) = problem.stage(5).D().row(0);
-  ProjectionScratch scratch = split.makeProjectionScratch();
-  const QpStatus s = split.projectStage(problem, 5, scratch);
+  ProjectionScratch scratch = stages.makeProjectionScratch();
+  const QpStatus s = stages.projectStage(problem, 5, scratch);
   EXPECT_EQ(s, QpStatus::kRankDeficientConstraints);
-  EXPECT_EQ(split.reportProjectionFailure(s, 5), QpStatus::kRankDeficientConstraints);
+  EXPECT_EQ(stages.reportFailure(s, 5), QpStatus::kRankDeficientConstraints);
   EXPECT_EQ(split.info().failed_stage, 5);
 }
 

@@ -326,6 +326,40 @@ TEST(SqpSolverNonlinear, ResultsAreBitIdenticalForAnyThreadCount) {
   }
 }
 
+// solve(..., max_iterations) is the solve of a solver with settings.max_iterations that small,
+// bit for bit: the gains come from the last allowed iteration of this call.
+TEST(SqpSolverNonlinear, PerCallIterationLimitMatchesTheSetting) {
+  UnicycleProblem problem;
+  Trajectory xg, ug;
+  badGuess(problem, &xg, &ug);
+  SqpSettings many = quiet(2);
+  many.max_iterations = 20;
+  SqpSolver sqp(problem, many);
+  for (int limit : {1, 3}) {
+    SqpSettings settings = many;
+    settings.max_iterations = limit;
+    SqpSolver fixed(problem, settings);
+    const SqpResult& a = fixed.solve(kStart, xg, ug);
+    sqp.solve(kStart, xg, ug);  // a longer solve in between changes nothing
+    const SqpResult& b = sqp.solve(kStart, xg, ug, limit);
+    EXPECT_EQ(b.status, SqpStatus::kMaxIterations);
+    ASSERT_EQ(a.iterations, b.iterations);
+    EXPECT_EQ(a.cost, b.cost);
+    EXPECT_EQ(maxDifference(a.x, b.x), 0.0);
+    EXPECT_EQ(maxDifference(a.u, b.u), 0.0);
+    EXPECT_EQ(maxDifference(a.lambda, b.lambda), 0.0);
+    for (std::size_t k = 0; k < a.K.size(); ++k) EXPECT_EQ((a.K[k] - b.K[k]).norm(), 0.0);
+  }
+  EXPECT_THROW(sqp.solve(kStart, xg, ug, 0), std::invalid_argument);
+  try {
+    sqp.solve(kStart, xg, ug, 21);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("max_iterations is 21, expected 1..20"),
+              std::string::npos);
+  }
+}
+
 TEST(SqpSolverNonlinear, SolveDoesNotAllocateAfterTheFirstCall) {
   UnicycleProblem problem;
   Trajectory xg, ug;
@@ -449,7 +483,7 @@ class FailingProblem : public LinearProblem {
 
 // With 1-3 threads, for a stage a lower-stage thread approximates (3) and one the backward
 // thread does itself (the last stage), while the other stages are approximated, projected and
-// factored around it (approximateAndSolveQp).
+// factored around it (PipelinedLqSolver::solve).
 TEST(SqpSolverInputs, FailingApproximationIsANumericalFailureWithTheLastIterate) {
   const LqProblem truth = makeTruth(11);
   const Trajectory xg = randomTrajectory(kLqHorizon + 1, kLqNx, 5);
@@ -515,7 +549,7 @@ TEST(SqpSolverInputs, RejectedStepsAreALineSearchFailure) {
   EXPECT_GT(r.K[0].norm(), 0.0);
 }
 
-// Also with the projection pipelined over 2 and 3 threads (approximateAndSolveQp), for a failing
+// Also with the projection pipelined over 2 and 3 threads (PipelinedLqSolver), for a failing
 // stage the lower-stage threads handle (2) and one the backward thread projects itself (the
 // last stage with two rows).
 TEST(SqpSolverInputs, RankDeficientEqualitiesAreAQpFailure) {

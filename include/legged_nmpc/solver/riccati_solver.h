@@ -73,75 +73,88 @@ class RiccatiSolver {
   /// solution; otherwise the solution is zeroed and info() names the failing stage.
   QpStatus solve(const LqProblem& problem, LqSolution* solution);
 
+  /// The three phases of solve(), serial, for measuring or testing them one at a time.
   /// Phase 1: checks dimensions and projects the equalities of every stage.
   QpStatus projectConstraints(const LqProblem& problem);
-
-  /// Phase 1 split for callers that project inside their own parallel loop: checkDimensions()
-  /// once, then projectStage(problem, k, scratch) for every stage (concurrently for distinct k,
-  /// one ProjectionScratch per thread from makeProjectionScratch()), then, if a stage failed,
-  /// reportProjectionFailure(status, k) for the first one; otherwise riccatiRecursion().
-  QpStatus checkDimensions(const LqProblem& problem);
-  /// Projects stage @p k (see checkDimensions()). Allocation-free.
-  QpStatus projectStage(const LqProblem& problem, int k, ProjectionScratch& scratch) {
-    return projection_.projectStage(problem.stage(k), k, scratch);
-  }
-  /// A projection scratch for projectStage() (allocates).
-  ProjectionScratch makeProjectionScratch() const { return projection_.makeScratch(); }
-  /// Records a failed per-stage projection in info() and returns @p status.
-  QpStatus reportProjectionFailure(QpStatus status, int k) { return fail(status, k); }
-
   /// Phase 2 (after projectConstraints): backward and forward Riccati passes on the projected
   /// problem. Writes solution->P, p, value_constant and dx.
   QpStatus riccatiRecursion(const LqProblem& problem, LqSolution* solution);
-
-  /// Phase 2 split for callers that interleave it with the projection (each backward stage
-  /// needs only its own projected stage): beginBackwardPass() (terminal cost), then
-  /// backwardStage(k) for k = N-1..0 in this order, each after projectStage(k) has finished (on
-  /// any thread, with a happens-before to this one), then forwardPass(). Stops at the first
-  /// status other than kSuccess (info() names the stage). Allocation-free.
-  QpStatus beginBackwardPass(const LqProblem& problem, LqSolution* solution);
-  /// One backward step at stage @p k (see beginBackwardPass()).
-  QpStatus backwardStage(int k, LqSolution* solution);
-  /// The forward pass after the backward pass: writes solution->dx; kRegularized if any input
-  /// Hessian needed a shift.
-  QpStatus forwardPass(const LqProblem& problem, LqSolution* solution);
-  /// forwardPass() split for callers that overlap it with the back-substitution:
-  /// beginForwardPass() (dx_0), forwardStage(k) for k = 0..N-1 in this order (dx_{k+1}), then
-  /// endForwardPass() (the status). Allocation-free.
-  void beginForwardPass(const LqProblem& problem, LqSolution* solution) const {
-    solution->dx[0] = problem.dx0();
-  }
-  void forwardStage(int k, LqSolution* solution);
-  QpStatus endForwardPass(const LqSolution* solution);
-
   /// Phase 3 (after riccatiRecursion): inputs, gains and feedforward in the original input
-  /// space, costates and equality multipliers. Split for callers that recover in their own
-  /// parallel loop: recoverStage(k, scratch) after forwardStage(k) and recoverCostate(k + 1)
-  /// (and, for k = 0, recoverCostate(0)), concurrently over distinct k with one RecoveryScratch
-  /// per thread from makeRecoveryScratch(); e.g. all costates first, then all stages.
+  /// space, costates and equality multipliers.
   QpStatus recoverSolution(const LqProblem& problem, LqSolution* solution);
 
-  /// Scratch of recoverStage() (allocates).
-  struct RecoveryScratch {
-    Eigen::VectorXd ux;    // nu + nx
-    Eigen::VectorXd vec;   // nu + nx
-    Eigen::VectorXd nu_p;  // nu: equality multipliers in the projection's row order
-    Eigen::MatrixXd KK;    // nu x nx: gains in rotated coordinates, consumed by the rotation
+  /// The per-stage kernels of solve(), for a caller that schedules them over its own threads
+  /// (PipelinedLqSolver, pipelined_lq_solve.h): the one interface to them. Get one from
+  /// stages(); it refers to this solver (and its projected stages, factors and info()).
+  /// Every kernel is allocation-free; stage k's work reads and writes only stage k's slots
+  /// (plus the neighbours named below), so which thread runs it changes no result. Order:
+  ///  1. checkDimensions() once;
+  ///  2. projectStage(problem, k, scratch) for every stage, concurrently for distinct k with
+  ///     one ProjectionScratch per thread (makeProjectionScratch());
+  ///  3. beginBackwardPass() (terminal cost), then backwardStage(k) for k = N-1..0 in this
+  ///     order, each after projectStage(k) has finished (on any thread, with a happens-before
+  ///     to this one); stop at the first status other than kSuccess (info() names the stage);
+  ///  4. beginForwardPass() (dx_0), forwardStage(k) for k = 0..N-1 in this order (dx_{k+1}),
+  ///     then endForwardPass() (the status: kRegularized if any input Hessian needed a shift);
+  ///  5. recoverStage(k, scratch) after forwardStage(k) and recoverCostate(k + 1) (and, for
+  ///     k = 0, recoverCostate(0)), concurrently over distinct k with one RecoveryScratch per
+  ///     thread (makeRecoveryScratch()); e.g. all costates first, then all stages.
+  /// A failed projectStage() or recoverStage() is recorded in info() with reportFailure()
+  /// (for the first failing stage in stage order).
+  class Stages {
+   public:
+    /// Scratch of recoverStage() (allocates).
+    struct RecoveryScratch {
+      Eigen::VectorXd ux;    // nu + nx
+      Eigen::VectorXd vec;   // nu + nx
+      Eigen::VectorXd nu_p;  // nu: equality multipliers in the projection's row order
+      Eigen::MatrixXd KK;    // nu x nx: gains in rotated coordinates, consumed by the rotation
+    };
+    /// A projection scratch for projectStage() (allocates).
+    ProjectionScratch makeProjectionScratch() const { return s_->projection_.makeScratch(); }
+    /// A scratch for recoverStage() (allocates).
+    RecoveryScratch makeRecoveryScratch() const { return s_->makeRecoveryScratch(); }
+
+    /// Resets info() and checks the dimensions of @p problem (kInvalidDimensions).
+    QpStatus checkDimensions(const LqProblem& problem) { return s_->checkDimensions(problem); }
+    /// Projects stage @p k.
+    QpStatus projectStage(const LqProblem& problem, int k, ProjectionScratch& scratch) {
+      return s_->projection_.projectStage(problem.stage(k), k, scratch);
+    }
+    /// Terminal cost into the value function (checks @p solution's dimensions).
+    QpStatus beginBackwardPass(const LqProblem& problem, LqSolution* solution) {
+      return s_->beginBackwardPass(problem, solution);
+    }
+    /// One backward step at stage @p k.
+    QpStatus backwardStage(int k, LqSolution* solution) { return s_->backwardStage(k, solution); }
+    /// dx_0.
+    void beginForwardPass(const LqProblem& problem, LqSolution* solution) const {
+      s_->beginForwardPass(problem, solution);
+    }
+    /// du~_k and dx_{k+1}.
+    void forwardStage(int k, LqSolution* solution) { s_->forwardStage(k, solution); }
+    /// The status of the Riccati passes.
+    QpStatus endForwardPass(const LqSolution* solution) { return s_->endForwardPass(solution); }
+    /// Costate lambda_k = P_k dx_k + p_k (k = 0..N).
+    void recoverCostate(int k, LqSolution* solution) const { s_->recoverCostate(k, solution); }
+    /// Input, gains (if enabled) and equality multipliers of stage @p k (needs du~_k, which
+    /// forwardStage(k) stores, and the costate of k + 1); kNumericalFailure if any of them, or
+    /// the costate k + 1 (and 0, for k = 0), is not finite. Reads no other costate.
+    QpStatus recoverStage(const LqProblem& problem, int k, LqSolution* solution,
+                          RecoveryScratch& scratch) const {
+      return s_->recoverStage(problem, k, solution, scratch);
+    }
+    /// Records the failure @p status of stage @p k's projection or recovery in info() and
+    /// returns it.
+    QpStatus reportFailure(QpStatus status, int k) { return s_->fail(status, k); }
+
+   private:
+    friend class RiccatiSolver;
+    explicit Stages(RiccatiSolver* solver) : s_(solver) {}
+    RiccatiSolver* s_;
   };
-  RecoveryScratch makeRecoveryScratch() const;
-
-  /// Costate lambda_k = P_k dx_k + p_k (k = 0..N). Allocation-free.
-  void recoverCostate(int k, LqSolution* solution) const;
-
-  /// Input, gains (if enabled) and equality multipliers of stage @p k (needs du~_k, which
-  /// forwardStage(k) stores, and the costate of k + 1); kNumericalFailure if any of them, or
-  /// the costate k + 1 (and 0, for k = 0), is not finite. Reads no other costate.
-  /// Allocation-free.
-  QpStatus recoverStage(const LqProblem& problem, int k, LqSolution* solution,
-                        RecoveryScratch& ws) const;
-
-  /// Records a failed recoverStage() in info() and returns @p status.
-  QpStatus reportRecoveryFailure(QpStatus status, int k) { return fail(status, k); }
+  /// The per-stage interface to this solver (see Stages).
+  Stages stages() { return Stages(this); }
 
   /// Diagnostics of the last solve (or phase).
   const RiccatiInfo& info() const { return info_; }
@@ -164,7 +177,7 @@ class RiccatiSolver {
     Eigen::MatrixXd L;    // (m + nx) x m: copy of [W_uu; W_xu] for regularization retries
     Eigen::VectorXd ux;   // nu + nx
     Eigen::VectorXd Pb;   // nx_next
-    RecoveryScratch recovery;  // of the serial recoverSolution()
+    Stages::RecoveryScratch recovery;  // of the serial recoverSolution()
   };
   // What the backward pass keeps of stage k: the Cholesky factor L of the input Hessian and
   // the gains of the rotated problem, K~ as -K~^T (the forward pass's product reads
@@ -176,7 +189,20 @@ class RiccatiSolver {
     Eigen::VectorXd du;  // nu: du~ of the last forward pass in its first m entries
   };
 
-  // The implementation (riccati_solver.cpp).
+  // The implementation (riccati_solver.cpp); the per-stage kernels behind Stages.
+  QpStatus checkDimensions(const LqProblem& problem);
+  QpStatus beginBackwardPass(const LqProblem& problem, LqSolution* solution);
+  QpStatus backwardStage(int k, LqSolution* solution);
+  QpStatus forwardPass(const LqProblem& problem, LqSolution* solution);
+  void beginForwardPass(const LqProblem& problem, LqSolution* solution) const {
+    solution->dx[0] = problem.dx0();
+  }
+  void forwardStage(int k, LqSolution* solution);
+  QpStatus endForwardPass(const LqSolution* solution);
+  Stages::RecoveryScratch makeRecoveryScratch() const;
+  void recoverCostate(int k, LqSolution* solution) const;
+  QpStatus recoverStage(const LqProblem& problem, int k, LqSolution* solution,
+                        Stages::RecoveryScratch& ws) const;
   template <typename KBlock, typename KffBlock>
   void projectedGains(int k, KBlock&& K, KffBlock&& kff) const;
   QpStatus backwardStep(int k, LqSolution& sol);

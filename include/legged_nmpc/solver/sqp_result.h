@@ -60,7 +60,7 @@ struct SqpIterationStats {
   FilterStepType step_type = FilterStepType::kNone;  ///< Branch of Algorithm 1 that accepted.
   QpStatus qp_status = QpStatus::kSuccess;           ///< Status of this iteration's QP.
   /// Wall time of the pipelined section: LQ approximation, equality projection and Riccati
-  /// backward pass (they overlap when multithreaded, see SqpSolver::approximateAndSolveQp).
+  /// backward pass (they overlap when multithreaded, see PipelinedLqSolver).
   double factorization_ms = 0.0;
   /// Time spent in the LQ approximation of all nodes, summed over threads (with one thread,
   /// its part of factorization_ms; with T threads it can exceed that wall time).
@@ -105,6 +105,16 @@ struct SqpResult {
   std::vector<int> nc;  ///< N active equality rows of the last QP.
   /// One entry per iteration (capacity max_iterations, so filling it does not allocate).
   std::vector<SqpIterationStats> statistics;
+
+  /// Sizes every trajectory for N = @p n intervals, @p nx states, @p nu inputs and @p nc_max
+  /// equality rows (all zero) and reserves @p max_iterations statistics. Allocates.
+  void allocate(int n, int nx, int nu, int nc_max, int max_iterations);
+  /// Zeroes K, lambda, nu and nc (no QP to take them from), keeping their sizes.
+  void zeroMultipliers();
 };
+
+/// Prints @p s as the row of iteration @p iteration (0-based; the column header before
+/// iteration 0) of the SQP log to stdout.
+void printIterationStats(int iteration, const SqpIterationStats& s);
 
 }  // namespace legged_nmpc
