@@ -18,7 +18,7 @@ void BM_ClosedLoopTrotForward(benchmark::State& state) {
   const std::string root = LEGGED_NMPC_SOURCE_DIR;
   ClosedLoopConfig config = loadClosedLoopConfig(ClosedLoopFiles::fromRoot(root),
                                                  root + "/config/scenarios/trot_forward.yaml");
-  config.mpc.num_threads = 1;
+  config.mpc.sqp.num_threads = 1;
   if (state.range(0) == 1) config.estimator.kind = EstimatorKind::kLinearKf;
   if (state.range(0) == 2) config.estimator.kind = EstimatorKind::kGroundTruth;
   state.SetLabel(to_string(config.estimator.kind));

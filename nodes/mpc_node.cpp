@@ -25,7 +25,7 @@
 /// mpc_markers.h) every ~marker_period s of sim time.
 /// Parameters (private): pacing (realtime | lockstep), robot_yaml, task_yaml, gaits_yaml,
 /// mpc_yaml (config/anymal_c/ of the package), gait (trot), vx (0.5), vy (0), wz (0),
-/// stand_time (0.5 s), marker_period (0.1 s), send_gains (mpc.yaml's feedback_gains).
+/// stand_time (0.5 s), marker_period (0.1 s), send_gains (mpc.yaml's sqp.use_feedback_policy).
 
 #include <ros/ros.h>
 
@@ -105,7 +105,7 @@ class MpcNode {
     start_command_ = {pnh.param("vx", 0.5), pnh.param("vy", 0.0), pnh.param("wz", 0.0)};
     stand_time_ = pnh.param("stand_time", 0.5);
     marker_period_ = pnh.param("marker_period", 0.1);
-    send_gains_ = pnh.param("send_gains", settings.feedback_gains);
+    send_gains_ = pnh.param("send_gains", settings.sqp.use_feedback_policy);
     period_ = settings.periodSteps(kDt);
 
     model_ = std::make_unique<RobotModel>(loadRobotModel(legs_));

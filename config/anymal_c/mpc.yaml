@@ -1,14 +1,24 @@
 # Receding-horizon loop of ANYmal C (include/legged_nmpc/mpc/mpc_settings.h documents every key;
-# all keys are required). The OCP itself (horizon, weights, command limits) is in task.yaml.
+# all keys are required). The OCP itself (horizon, weights, command limits, centroidal model) is
+# in task.yaml.
 rate_hz: 100                 # MPC updates per second
-sqp_iterations: 1            # per update: 1 = real-time iteration
 initial_sqp_iterations: 10   # first update (standing guess): converge before the first use
-num_threads: 1               # SQP per-node threads (results do not depend on it)
-dynamics: full               # srbd | full; full keeps the swing legs' momentum (with srbd the
-                             # 0.5 m/s trot pitched nose-down and walked 14 % too fast)
-feedback_gains: false        # put the Riccati gains K into the policy: needed only when the WBC
+sqp:                         # the SQP of every update (include/legged_nmpc/solver/sqp_settings.h)
+  max_iterations: 1          # per update: 1 = real-time iteration
+  num_threads: 1             # per-node threads (results do not depend on it)
+  use_feedback_policy: false # put the Riccati gains K into the policy: needed only when the WBC
                              # applies them (wbc.yaml use_feedback_gains); computing and copying
                              # N 24x24 gains per update costs ~5 % of the closed loop otherwise
+  delta_tol: 1.0e-4          # converged: RMS of the accepted step below this
+  cost_tol: 1.0e-4           # ... or cost change below this with theta < line_search.g_min
+  verbose: false             # one line per iteration on stdout (allocates: off in the loop)
+  line_search:               # filter line search (paper Algorithm 1)
+    g_max: 1.0e-2            # theta_max: above it only a constraint decrease is accepted
+    g_min: 1.0e-6            # theta_min: below it (both points) the Armijo test applies
+    armijo_factor: 1.0e-4    # eta of the Armijo condition
+    gamma_c: 1.0e-6          # gamma_theta = gamma_phi, required fractional decrease
+    alpha_decay: 0.5         # backtracking factor
+    alpha_min: 1.0e-4        # smallest step length tried
 latency_mode: fixed          # fixed | measured (closed loop: when a policy becomes available)
 latency_ms: 10.0             # fixed latency: the state at t is acted on from t + 10 ms
 initial_gait: stance         # gait clock at start-up

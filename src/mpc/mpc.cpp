@@ -18,17 +18,11 @@
 namespace legged_nmpc {
 namespace {
 
-TaskSettings withDynamics(TaskSettings task, CentroidalModelKind kind) {
-  task.centroidal_model = kind;
-  return task;
-}
-
-SqpSettings sqpSettings(int iterations, const MpcSettings& settings) {
-  SqpSettings s;
-  s.max_iterations = iterations;
-  s.num_threads = settings.num_threads;
-  s.use_feedback_policy = settings.feedback_gains;
-  s.verbose = false;
+// The MPC's SQP, with buffers for the larger of the two iteration counts it solves with (every
+// update passes its own count to solve()).
+SqpSettings solverSettings(const MpcSettings& settings) {
+  SqpSettings s = settings.sqp;
+  s.max_iterations = std::max(settings.sqp.max_iterations, settings.initial_sqp_iterations);
   return s;
 }
 
@@ -42,12 +36,9 @@ double msSince(std::chrono::steady_clock::time_point start) {
 Mpc::Mpc(const RobotModel& model, const LegFrames& legs, const TaskSettings& task,
          const GaitLibrary& gaits, const MpcSettings& settings, double start_time)
     : settings_((settings.validate(), settings)),
-      task_(withDynamics(task, settings.dynamics)),
+      task_(task),
       problem_(std::make_unique<LocomotionProblem>(model, legs, task_)),
-      solver_(std::make_unique<SqpSolver>(
-          *problem_, sqpSettings(settings.sqp_iterations, settings))),
-      initial_solver_(std::make_unique<SqpSolver>(
-          *problem_, sqpSettings(settings.initial_sqp_iterations, settings))),
+      solver_(std::make_unique<SqpSolver>(*problem_, solverSettings(settings))),
       gaits_(gaits, settings.initial_gait, start_time, settings.gait_switch_lead_time),
       policy_(problem_->horizon()) {
   const int n = problem_->horizon();
@@ -119,7 +110,7 @@ const Policy& Mpc::update(double t, const StateVector& s_measured) {
     const int n = problem_->horizon();
     for (int k = 0; k <= n; ++k) times_[static_cast<std::size_t>(k)] = problem_->nodeTime(k);
     for (int k = 0; k < n; ++k) contacts_[static_cast<std::size_t>(k)] = problem_->contactFlags(k);
-    SqpSolver* solver = solver_.get();
+    int iterations = settings_.sqp.max_iterations;
     // A plan that ended before t (updates failed for a whole horizon) says nothing about the
     // new one: shifting it would extrapolate its last state over the whole horizon.
     if (policy_.valid && t < policy_.endTime()) {
@@ -127,10 +118,10 @@ const Policy& Mpc::update(double t, const StateVector& s_measured) {
                  ReferenceGenerator::kGravityAcceleration, &x_guess_, &u_guess_);
     } else {
       problem_->standingGaitGuess(s_measured, &x_guess_, &u_guess_);
-      solver = initial_solver_.get();
+      iterations = settings_.initial_sqp_iterations;
     }
     x0_ = s_measured;
-    const SqpResult& result = solver->solve(x0_, x_guess_, u_guess_);
+    const SqpResult& result = solver_->solve(x0_, x_guess_, u_guess_, iterations);
     info_.sqp_status = result.status;
     info_.sqp_iterations = result.iterations;
     info_.solve_ms = result.total_ms;
@@ -180,7 +171,7 @@ void Mpc::fillPolicy(const SqpResult& result) {
   for (int k = 0; k < n; ++k) {
     const auto i = static_cast<std::size_t>(k);
     policy_.inputs[i] = result.u[i];
-    if (settings_.feedback_gains) policy_.gains[i] = result.K[i];  // else zero, as built
+    if (settings_.sqp.use_feedback_policy) policy_.gains[i] = result.K[i];  // else zero, as built
     policy_.contacts[i] = contacts_[i];
   }
   policy_.valid = true;

@@ -31,13 +31,14 @@ void MpcSettings::validate() const {
     throw std::invalid_argument("MpcSettings: rate_hz = " + std::to_string(rate_hz) +
                                 " must be in (0, 1000] (the loop runs at 1 kHz)");
   }
-  if (sqp_iterations < 1) {
-    throw std::invalid_argument("MpcSettings: sqp_iterations must be >= 1");
+  try {
+    sqp.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("MpcSettings: sqp: ") + e.what());
   }
   if (initial_sqp_iterations < 1) {
     throw std::invalid_argument("MpcSettings: initial_sqp_iterations must be >= 1");
   }
-  if (num_threads < 1) throw std::invalid_argument("MpcSettings: num_threads must be >= 1");
   if (!(std::isfinite(latency_ms) && latency_ms >= 0.0)) {
     throw std::invalid_argument("MpcSettings: latency_ms must be finite and >= 0");
   }
@@ -91,15 +92,13 @@ long MpcSettings::periodSteps(double dt) const {
 }
 
 MpcSettings loadMpcSettings(const ConfigNode& node) {
-  node.expectKeys({"rate_hz", "sqp_iterations", "initial_sqp_iterations", "num_threads",
-                   "dynamics", "feedback_gains", "latency_mode", "latency_ms", "initial_gait",
-                   "gait_switch_lead_time", "command_acceleration", "external_force_estimate"});
+  node.expectKeys({"rate_hz", "sqp", "initial_sqp_iterations", "latency_mode", "latency_ms",
+                   "initial_gait", "gait_switch_lead_time", "command_acceleration",
+                   "external_force_estimate"});
   MpcSettings s;
   s.rate_hz = node.get<double>("rate_hz");
-  s.sqp_iterations = node.get<int>("sqp_iterations");
+  s.sqp = loadSqpSettings(node.child("sqp"));
   s.initial_sqp_iterations = node.get<int>("initial_sqp_iterations");
-  s.num_threads = node.get<int>("num_threads");
-  s.feedback_gains = node.get<bool>("feedback_gains");
   s.latency_ms = node.get<double>("latency_ms");
   s.initial_gait = node.get<std::string>("initial_gait");
   s.gait_switch_lead_time = node.get<double>("gait_switch_lead_time");
@@ -120,13 +119,6 @@ MpcSettings loadMpcSettings(const ConfigNode& node) {
   s.external_force_estimate.gain = inRange("gain", 0.0, 1.0);
   s.external_force_estimate.max_horizontal = inRange("max_horizontal", 0.0, 1e4);
   s.external_force_estimate.max_vertical = inRange("max_vertical", 0.0, 1e4);
-  try {
-    s.dynamics = parseCentroidalModelKind(node.get<std::string>("dynamics"));
-  } catch (const ConfigError&) {
-    throw;
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(node.where("dynamics") + ": " + e.what());
-  }
   try {
     s.latency_mode = parseLatencyMode(node.get<std::string>("latency_mode"));
   } catch (const ConfigError&) {

@@ -64,12 +64,12 @@ ClosedLoopConfig loadClosedLoopConfig(const ClosedLoopFiles& files,
   c.scenario = loadScenario(scenario_yaml, c.gaits.names());
   const Scenario& s = c.scenario;
   if (s.mpc.rate_hz) c.mpc.rate_hz = *s.mpc.rate_hz;
-  if (s.mpc.sqp_iterations) c.mpc.sqp_iterations = *s.mpc.sqp_iterations;
+  if (s.mpc.sqp_iterations) c.mpc.sqp.max_iterations = *s.mpc.sqp_iterations;
   if (s.mpc.latency_ms) {
     c.mpc.latency_ms = *s.mpc.latency_ms;
     c.mpc.latency_mode = LatencyMode::kFixed;
   }
-  if (s.mpc.dynamics) c.mpc.dynamics = parseCentroidalModelKind(*s.mpc.dynamics);
+  if (s.mpc.dynamics) c.task.centroidal_model = parseCentroidalModelKind(*s.mpc.dynamics);
   if (s.mpc.friction_coefficient) {
     c.task.friction_cone.friction_coefficient = *s.mpc.friction_coefficient;
   }
@@ -106,10 +106,10 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
 ClosedLoop::~ClosedLoop() = default;
 
 const ClosedLoopConfig& ClosedLoop::checkedConfig(const ClosedLoopConfig& config) {
-  if (config.wbc.use_feedback_gains && !config.mpc.feedback_gains) {
+  if (config.wbc.use_feedback_gains && !config.mpc.sqp.use_feedback_policy) {
     throw std::invalid_argument(
-        "ClosedLoop: wbc.yaml use_feedback_gains is true but mpc.yaml feedback_gains is "
-        "false: the policy would carry no gains; set feedback_gains: true");
+        "ClosedLoop: wbc.yaml use_feedback_gains is true but mpc.yaml sqp.use_feedback_policy "
+        "is false: the policy would carry no gains; set sqp.use_feedback_policy: true");
   }
   return config;
 }

@@ -17,19 +17,21 @@ std::string firstInvalidField(const SqpSettings& s) {
     }
     return true;
   };
+  const FilterLineSearchSettings& ls = s.line_search;
   if (s.max_iterations < 1) {
     msg << "max_iterations is " << s.max_iterations << ", expected >= 1";
   } else if (!nonNegative("delta_tol", s.delta_tol) || !nonNegative("cost_tol", s.cost_tol) ||
-             !nonNegative("g_max", s.g_max) || !nonNegative("g_min", s.g_min) ||
-             !nonNegative("armijo_factor", s.armijo_factor) ||
-             !nonNegative("gamma_c", s.gamma_c)) {
+             !nonNegative("line_search.g_max", ls.g_max) ||
+             !nonNegative("line_search.g_min", ls.g_min) ||
+             !nonNegative("line_search.armijo_factor", ls.armijo_factor) ||
+             !nonNegative("line_search.gamma_c", ls.gamma_c)) {
     // message written by nonNegative
-  } else if (s.g_min > s.g_max) {
-    msg << "g_min is " << s.g_min << ", expected <= g_max = " << s.g_max;
-  } else if (!(s.alpha_decay > 0.0 && s.alpha_decay < 1.0)) {
-    msg << "alpha_decay is " << s.alpha_decay << ", expected in (0, 1)";
-  } else if (!(s.alpha_min > 0.0 && s.alpha_min <= 1.0)) {
-    msg << "alpha_min is " << s.alpha_min << ", expected in (0, 1]";
+  } else if (ls.g_min > ls.g_max) {
+    msg << "line_search.g_min is " << ls.g_min << ", expected <= g_max = " << ls.g_max;
+  } else if (!(ls.alpha_decay > 0.0 && ls.alpha_decay < 1.0)) {
+    msg << "line_search.alpha_decay is " << ls.alpha_decay << ", expected in (0, 1)";
+  } else if (!(ls.alpha_min > 0.0 && ls.alpha_min <= 1.0)) {
+    msg << "line_search.alpha_min is " << ls.alpha_min << ", expected in (0, 1]";
   } else if (s.num_threads < 1) {
     msg << "num_threads is " << s.num_threads << ", expected >= 1";
   }
@@ -44,25 +46,27 @@ void SqpSettings::validate() const {
 }
 
 SqpSettings loadSqpSettings(const ConfigNode& node) {
-  node.expectKeys({"max_iterations", "delta_tol", "cost_tol", "g_max", "g_min", "armijo_factor",
-                   "gamma_c", "alpha_decay", "alpha_min", "num_threads", "use_feedback_policy",
-                   "verbose"});
+  node.expectKeys({"max_iterations", "delta_tol", "cost_tol", "line_search", "num_threads",
+                   "use_feedback_policy", "verbose"});
   SqpSettings s;
   s.max_iterations = node.get<int>("max_iterations");
   s.delta_tol = node.get<double>("delta_tol");
   s.cost_tol = node.get<double>("cost_tol");
-  s.g_max = node.get<double>("g_max");
-  s.g_min = node.get<double>("g_min");
-  s.armijo_factor = node.get<double>("armijo_factor");
-  s.gamma_c = node.get<double>("gamma_c");
-  s.alpha_decay = node.get<double>("alpha_decay");
-  s.alpha_min = node.get<double>("alpha_min");
+  const ConfigNode line_search = node.child("line_search");
+  line_search.expectKeys(
+      {"g_max", "g_min", "armijo_factor", "gamma_c", "alpha_decay", "alpha_min"});
+  s.line_search.g_max = line_search.get<double>("g_max");
+  s.line_search.g_min = line_search.get<double>("g_min");
+  s.line_search.armijo_factor = line_search.get<double>("armijo_factor");
+  s.line_search.gamma_c = line_search.get<double>("gamma_c");
+  s.line_search.alpha_decay = line_search.get<double>("alpha_decay");
+  s.line_search.alpha_min = line_search.get<double>("alpha_min");
   s.num_threads = node.get<int>("num_threads");
   s.use_feedback_policy = node.get<bool>("use_feedback_policy");
   s.verbose = node.get<bool>("verbose");
   const std::string error = firstInvalidField(s);
   if (!error.empty()) {
-    // The field name leads the message; name it as a key of this node.
+    // The field name (a key path below this node, e.g. line_search.g_min) leads the message.
     const std::string key = error.substr(0, error.find(' '));
     throw ConfigError(node.where(key) + ": " + error.substr(error.find(' ') + 1));
   }

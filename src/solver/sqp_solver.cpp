@@ -28,7 +28,6 @@ bool isFinite(const Merit& m) { return std::isfinite(m.cost) && std::isfinite(m.
 SqpSolver::SqpSolver(const ShootingProblem& problem, const SqpSettings& settings)
     : problem_(problem),
       settings_((settings.validate(), settings)),
-      line_search_settings_(settings.lineSearch()),
       n_(problem.horizon()),
       nx_(problem.stateDim()),
       nu_(problem.inputDim()),
@@ -120,7 +119,7 @@ const SqpResult& SqpSolver::solve(const Eigen::VectorXd& x0,
     stats.directional_derivative = directionalDerivative();
     stats.qp_step_rms = stepRms();
     const FilterLineSearchResult ls = filterLineSearch(
-        line_search_settings_, merit, stats.directional_derivative, stats.qp_step_rms,
+        settings_.line_search, merit, stats.directional_derivative, stats.qp_step_rms,
         settings_.delta_tol, [this](double alpha, Merit* trial) {
           return evaluateTrial(alpha, trial);
         });
@@ -151,7 +150,7 @@ const SqpResult& SqpSolver::solve(const Eigen::VectorXd& x0,
     merit = ls.merit;
     if (stats.step_rms < settings_.delta_tol ||
         (std::abs(merit.cost - previous.cost) < settings_.cost_tol &&
-         merit.violation < settings_.g_min)) {
+         merit.violation < settings_.line_search.g_min)) {
       status = SqpStatus::kConverged;
       break;
     }

@@ -11,11 +11,21 @@ namespace {
 
 const char* kValid = R"(
 rate_hz: 100
-sqp_iterations: 1
 initial_sqp_iterations: 10
-num_threads: 1
-dynamics: full
-feedback_gains: true
+sqp:
+  max_iterations: 1
+  num_threads: 1
+  use_feedback_policy: true
+  delta_tol: 1.0e-4
+  cost_tol: 1.0e-4
+  verbose: false
+  line_search:
+    g_max: 1.0e-2
+    g_min: 1.0e-6
+    armijo_factor: 1.0e-4
+    gamma_c: 1.0e-6
+    alpha_decay: 0.5
+    alpha_min: 1.0e-4
 latency_mode: fixed
 latency_ms: 10.0
 initial_gait: stance
@@ -50,9 +60,20 @@ TEST(MpcSettingsTest, TheShippedFileLoadsWithTheDocumentedDefaults) {
                                         "/config/anymal_c/mpc.yaml");
   const MpcSettings d;
   EXPECT_EQ(s.rate_hz, d.rate_hz);
-  EXPECT_EQ(s.sqp_iterations, 1);
-  EXPECT_EQ(s.num_threads, d.num_threads);
-  EXPECT_EQ(s.dynamics, d.dynamics);
+  EXPECT_EQ(s.sqp.max_iterations, 1);
+  EXPECT_EQ(s.sqp.max_iterations, d.sqp.max_iterations);
+  EXPECT_EQ(s.sqp.num_threads, d.sqp.num_threads);
+  // The SQP tolerances and line search of the shipped file are SqpSettings' defaults.
+  const SqpSettings sd;
+  EXPECT_EQ(s.sqp.delta_tol, sd.delta_tol);
+  EXPECT_EQ(s.sqp.cost_tol, sd.cost_tol);
+  EXPECT_EQ(s.sqp.line_search.g_max, sd.line_search.g_max);
+  EXPECT_EQ(s.sqp.line_search.g_min, sd.line_search.g_min);
+  EXPECT_EQ(s.sqp.line_search.armijo_factor, sd.line_search.armijo_factor);
+  EXPECT_EQ(s.sqp.line_search.gamma_c, sd.line_search.gamma_c);
+  EXPECT_EQ(s.sqp.line_search.alpha_decay, sd.line_search.alpha_decay);
+  EXPECT_EQ(s.sqp.line_search.alpha_min, sd.line_search.alpha_min);
+  EXPECT_FALSE(s.sqp.verbose);
   EXPECT_EQ(s.latency_mode, LatencyMode::kFixed);
   EXPECT_EQ(s.latency_ms, d.latency_ms);
   EXPECT_EQ(s.initial_gait, "stance");
@@ -66,14 +87,14 @@ TEST(MpcSettingsTest, TheShippedFileLoadsWithTheDocumentedDefaults) {
   EXPECT_EQ(s.external_force_estimate.max_vertical, d.external_force_estimate.max_vertical);
   // The shipped WBC does not apply gains (wbc.yaml), so the shipped MPC does not compute them;
   // the library default (MpcSettings{}) keeps them on.
-  EXPECT_FALSE(s.feedback_gains);
-  EXPECT_TRUE(d.feedback_gains);
+  EXPECT_FALSE(s.sqp.use_feedback_policy);
+  EXPECT_TRUE(d.sqp.use_feedback_policy);
 }
 
 TEST(MpcSettingsTest, ParsesEveryKey) {
   const MpcSettings s = loadMpcSettings(ConfigNode::loadString(
-      replaced("dynamics", "dynamics: srbd"), "mpc.yaml"));
-  EXPECT_EQ(s.dynamics, CentroidalModelKind::kSingleRigidBody);
+      replaced("  max_iterations", "  max_iterations: 4"), "mpc.yaml"));
+  EXPECT_EQ(s.sqp.max_iterations, 4);
   const MpcSettings m = loadMpcSettings(
       ConfigNode::loadString(replaced("latency_mode", "latency_mode: measured"), "mpc.yaml"));
   EXPECT_EQ(m.latency_mode, LatencyMode::kMeasured);
@@ -91,11 +112,21 @@ TEST(MpcSettingsTest, ParsesEveryKey) {
 TEST(MpcSettingsTest, EveryKeyIsReadWithANonDefaultValue) {
   const MpcSettings s = loadMpcSettings(ConfigNode::loadString(R"(
 rate_hz: 50
-sqp_iterations: 3
 initial_sqp_iterations: 7
-num_threads: 2
-dynamics: srbd
-feedback_gains: false
+sqp:
+  max_iterations: 3
+  num_threads: 2
+  use_feedback_policy: false
+  delta_tol: 2.0e-3
+  cost_tol: 3.0e-5
+  verbose: true
+  line_search:
+    g_max: 2.0e-2
+    g_min: 2.0e-6
+    armijo_factor: 2.0e-4
+    gamma_c: 2.0e-6
+    alpha_decay: 0.6
+    alpha_min: 1.0e-3
 latency_mode: measured
 latency_ms: 17.5
 initial_gait: trot
@@ -111,16 +142,33 @@ command_acceleration:
   const MpcSettings d;
   EXPECT_NE(d.rate_hz, 50.0);
   EXPECT_EQ(s.rate_hz, 50.0);
-  EXPECT_NE(d.sqp_iterations, 3);
-  EXPECT_EQ(s.sqp_iterations, 3);
   EXPECT_NE(d.initial_sqp_iterations, 7);
   EXPECT_EQ(s.initial_sqp_iterations, 7);
-  EXPECT_NE(d.num_threads, 2);
-  EXPECT_EQ(s.num_threads, 2);
-  EXPECT_NE(d.dynamics, CentroidalModelKind::kSingleRigidBody);
-  EXPECT_EQ(s.dynamics, CentroidalModelKind::kSingleRigidBody);
-  EXPECT_NE(d.feedback_gains, false);
-  EXPECT_EQ(s.feedback_gains, false);
+  // The sqp section (every SqpSettings key, line search included) lands in MpcSettings::sqp.
+  EXPECT_NE(d.sqp.max_iterations, 3);
+  EXPECT_EQ(s.sqp.max_iterations, 3);
+  EXPECT_NE(d.sqp.num_threads, 2);
+  EXPECT_EQ(s.sqp.num_threads, 2);
+  EXPECT_NE(d.sqp.use_feedback_policy, false);
+  EXPECT_EQ(s.sqp.use_feedback_policy, false);
+  EXPECT_NE(d.sqp.delta_tol, 2e-3);
+  EXPECT_EQ(s.sqp.delta_tol, 2e-3);
+  EXPECT_NE(d.sqp.cost_tol, 3e-5);
+  EXPECT_EQ(s.sqp.cost_tol, 3e-5);
+  EXPECT_NE(d.sqp.verbose, true);
+  EXPECT_EQ(s.sqp.verbose, true);
+  EXPECT_NE(d.sqp.line_search.g_max, 2e-2);
+  EXPECT_EQ(s.sqp.line_search.g_max, 2e-2);
+  EXPECT_NE(d.sqp.line_search.g_min, 2e-6);
+  EXPECT_EQ(s.sqp.line_search.g_min, 2e-6);
+  EXPECT_NE(d.sqp.line_search.armijo_factor, 2e-4);
+  EXPECT_EQ(s.sqp.line_search.armijo_factor, 2e-4);
+  EXPECT_NE(d.sqp.line_search.gamma_c, 2e-6);
+  EXPECT_EQ(s.sqp.line_search.gamma_c, 2e-6);
+  EXPECT_NE(d.sqp.line_search.alpha_decay, 0.6);
+  EXPECT_EQ(s.sqp.line_search.alpha_decay, 0.6);
+  EXPECT_NE(d.sqp.line_search.alpha_min, 1e-3);
+  EXPECT_EQ(s.sqp.line_search.alpha_min, 1e-3);
   EXPECT_NE(d.latency_mode, LatencyMode::kMeasured);
   EXPECT_EQ(s.latency_mode, LatencyMode::kMeasured);
   EXPECT_NE(d.latency_ms, 17.5);
@@ -207,14 +255,17 @@ TEST(MpcSettingsTest, ExternalForceEstimateIsReadAndCheckedPerKey) {
 TEST(MpcSettingsTest, EveryErrorNamesTheFileAndTheKey) {
   EXPECT_NE(errorOf(std::string(kValid) + "rate: 5\n").find("rate"), std::string::npos);
   const std::string missing = errorOf(replaced("num_threads", ""));
-  EXPECT_NE(missing.find("num_threads"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("'sqp.num_threads'"), std::string::npos) << missing;
   EXPECT_NE(missing.find("mpc.yaml"), std::string::npos) << missing;
-  const std::string dyn = errorOf(replaced("dynamics", "dynamics: rigid"));
+  const std::string nested = errorOf(replaced("    g_min", "    g_min: 1.0"));  // > g_max
+  EXPECT_NE(nested.find("'sqp.line_search.g_min'"), std::string::npos) << nested;
+  // The centroidal model has one owner, task.yaml: the key is unknown here.
+  const std::string dyn = errorOf(std::string(kValid) + "dynamics: full\n");
   EXPECT_NE(dyn.find("'dynamics'"), std::string::npos) << dyn;
   const std::string lat = errorOf(replaced("latency_mode", "latency_mode: soon"));
   EXPECT_NE(lat.find("'latency_mode'"), std::string::npos) << lat;
-  const std::string type = errorOf(replaced("sqp_iterations", "sqp_iterations: 1.5"));
-  EXPECT_NE(type.find("sqp_iterations"), std::string::npos) << type;
+  const std::string type = errorOf(replaced("  max_iterations", "  max_iterations: 1.5"));
+  EXPECT_NE(type.find("'sqp.max_iterations'"), std::string::npos) << type;
   const std::string range = errorOf(replaced("rate_hz", "rate_hz: 5000"));
   EXPECT_NE(range.find("rate_hz"), std::string::npos) << range;
   const std::string neg = errorOf(replaced("latency_ms", "latency_ms: -1"));

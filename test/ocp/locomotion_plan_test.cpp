@@ -131,7 +131,7 @@ const Solves& solves(CentroidalModelKind kind) {
     tight.max_iterations = 100;
     tight.delta_tol = 1e-10;
     tight.cost_tol = 1e-14;
-    tight.g_min = 1e-12;
+    tight.line_search.g_min = 1e-12;
     SqpSolver reference_solver(trot, tight);
     out->trot_reference = reference_solver.solve(x0, xg, ug);
     std::printf("[%s] trot reference: %s after %d iterations, theta %.3g\n", name,

@@ -38,7 +38,8 @@ TEST(TaskSettings, FileHoldsTheReferenceValues) {
   EXPECT_EQ(s.horizon, 1.0);
   EXPECT_EQ(s.time_step, 0.015);
   EXPECT_EQ(s.numIntervals(), 67);
-  EXPECT_EQ(s.centroidal_model, CentroidalModelKind::kSingleRigidBody);
+  // The one owner of the MPC's model kind: the full centroidal model (task.yaml says why).
+  EXPECT_EQ(s.centroidal_model, CentroidalModelKind::kFullCentroidal);
   EXPECT_EQ(s.weights.com_velocity, Eigen::Vector3d(15, 15, 30));
   EXPECT_EQ(s.weights.angular_momentum, Eigen::Vector3d(5, 10, 10));
   EXPECT_EQ(s.weights.base_position, Eigen::Vector3d(500, 500, 500));
@@ -63,6 +64,7 @@ TEST(TaskSettings, FileHoldsTheReferenceValues) {
   const TaskSettings d;
   EXPECT_EQ(d.weights.foot_velocities, s.weights.foot_velocities);
   EXPECT_EQ(d.horizon, s.horizon);
+  EXPECT_EQ(d.centroidal_model, s.centroidal_model);
   EXPECT_EQ(d.barrier.delta, s.barrier.delta);
   EXPECT_EQ(d.barrier_recentering, s.barrier_recentering);
 }
@@ -74,7 +76,7 @@ TEST(TaskSettings, EveryKeyIsReadWithANonDefaultValue) {
   const TaskSettings s = loadText(R"(
 horizon: 1.2
 time_step: 0.02
-centroidal_model: full
+centroidal_model: srbd
 cost:
   state_weights:
     com_velocity: [11.0, 12.0, 13.0]
@@ -118,8 +120,8 @@ commands:
   };
   check(s.horizon, d.horizon, 1.2, "horizon");
   check(s.time_step, d.time_step, 0.02, "time_step");
-  EXPECT_NE(d.centroidal_model, CentroidalModelKind::kFullCentroidal);
-  EXPECT_EQ(s.centroidal_model, CentroidalModelKind::kFullCentroidal);
+  EXPECT_NE(d.centroidal_model, CentroidalModelKind::kSingleRigidBody);
+  EXPECT_EQ(s.centroidal_model, CentroidalModelKind::kSingleRigidBody);
   const auto checkVector = [](const Eigen::VectorXd& got, const Eigen::VectorXd& def,
                               double first, double step, const char* key) {
     ASSERT_EQ(got.size(), def.size()) << key;
@@ -174,7 +176,7 @@ TEST(TaskSettings, StrictErrorsNameFileAndKey) {
   ASSERT_NO_THROW(loadText(good));
   expectError(std::regex_replace(good, std::regex("horizon: 1.0"), "horizont: 1.0"), "horizon");
   expectError(good + "\nextra_key: 1\n", "extra_key");
-  expectError(std::regex_replace(good, std::regex("centroidal_model: srbd"),
+  expectError(std::regex_replace(good, std::regex("centroidal_model: full"),
                                  "centroidal_model: rigid"),
               "centroidal_model");
   expectError(std::regex_replace(good, std::regex("com_velocity: \\[15.0, 15.0, 30.0\\]"),

@@ -472,15 +472,15 @@ TEST(ClosedLoopTest, FeedbackGainsMustBeComputedWhenTheWbcUsesThem) {
   ClosedLoopConfig config = configOf("trot_forward");
   config.scenario.duration = 0.5;
   config.wbc.use_feedback_gains = true;
-  config.mpc.feedback_gains = false;
+  config.mpc.sqp.use_feedback_policy = false;
   try {
     ClosedLoop loop(config);
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("use_feedback_gains"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("feedback_gains: true"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("use_feedback_policy: true"), std::string::npos) << e.what();
   }
-  config.mpc.feedback_gains = true;
+  config.mpc.sqp.use_feedback_policy = true;
   ClosedLoop loop(config);
   EXPECT_FALSE(loop.run().metrics.fell);
 }

@@ -259,7 +259,7 @@ TEST(SqpSolverNonlinear, CostChangeTestCanEndTheSolve) {
   const SqpIterationStats& last = r.statistics.back();
   EXPECT_GE(last.step_rms, settings.delta_tol);  // not the step test
   EXPECT_LT(std::abs(last.cost_after - last.cost), settings.cost_tol);
-  EXPECT_LT(last.constraint_violation_after, settings.g_min);
+  EXPECT_LT(last.constraint_violation_after, settings.line_search.g_min);
 }
 
 TEST(SqpSolverNonlinear, MaxIterationsReturnsTheIterate) {
@@ -435,7 +435,7 @@ TEST(SqpSolverInputs, WrongSizesThrowWithExpectedAndActual) {
 TEST(SqpSolverInputs, InvalidSettingsThrow) {
   LqFixture fx;
   SqpSettings s = quiet();
-  s.alpha_decay = 1.0;
+  s.line_search.alpha_decay = 1.0;
   EXPECT_THROW(SqpSolver(fx.problem, s), std::invalid_argument);
   s = quiet();
   s.num_threads = 0;

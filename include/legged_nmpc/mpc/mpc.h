@@ -18,7 +18,7 @@
 ///   3. warm start: the previous policy shifted onto the new grid (warm_start.h); the first
 ///      update (no previous policy) starts from the standing guess with the input reference of
 ///      each interval's contacts and runs settings.initial_sqp_iterations iterations instead;
-///   4. settings.sqp_iterations SQP iterations (1 = real-time iteration) from x_0 = ŝ;
+///   4. settings.sqp.max_iterations SQP iterations (1 = real-time iteration) from x_0 = ŝ;
 ///   5. the policy is filled: node times, states, inputs, feedback gains, contact flags per
 ///      interval.
 /// Nothing throws inside update() and, after the first call, nothing allocates: a non-finite
@@ -95,8 +95,8 @@ struct MpcUpdateInfo {
 /// The MPC loop (see the file comment).
 class Mpc {
  public:
-  /// Builds the OCP for @p model / @p legs with @p task (its centroidal model replaced by
-  /// settings.dynamics), the SQP solvers and the gait clock over @p gaits running
+  /// Builds the OCP for @p model / @p legs with @p task (which also chooses the centroidal
+  /// model), one SQP solver (settings.sqp) and the gait clock over @p gaits running
   /// settings.initial_gait from @p start_time (s) with settings.gait_switch_lead_time.
   /// Allocates everything. Throws std::invalid_argument for invalid settings or an unknown
   /// initial gait.
@@ -167,8 +167,7 @@ class Mpc {
   MpcSettings settings_;
   TaskSettings task_;
   std::unique_ptr<LocomotionProblem> problem_;
-  std::unique_ptr<SqpSolver> solver_;          // settings.sqp_iterations
-  std::unique_ptr<SqpSolver> initial_solver_;  // settings.initial_sqp_iterations
+  std::unique_ptr<SqpSolver> solver_;  // one solver and thread pool, both iteration counts
   GaitSchedule gaits_;
   ModeSchedule modes_;
   Eigen::Vector3d external_force_ = Eigen::Vector3d::Zero();  // estimateExternalForce()

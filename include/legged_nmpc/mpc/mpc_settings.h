@@ -4,17 +4,19 @@
 /// loop (runner/closed_loop.h). Aggregate with documented defaults; loadMpcSettings() reads
 /// config/anymal_c/mpc.yaml strictly (every key required, no unknown key).
 ///
-/// What is NOT here, to keep one source per number: the OCP (horizon, weights, command limits:
-/// task.yaml, TaskSettings — the MPC clamps commands with TaskSettings::commands) and the SQP
-/// tolerances (SqpSettings defaults, paper Table 3 / docs/method_notes.md note 9). The command's acceleration
-/// limit is here and not in task.yaml because it shapes the command between updates (the loop
-/// steps its tracked command by the time since the previous update), not the OCP itself.
+/// One settings tree: the SQP of every update is MpcSettings::sqp (SqpSettings, the `sqp:`
+/// section of mpc.yaml, with its line search in `sqp.line_search`), loaded by loadSqpSettings.
+/// What is NOT here, to keep one source per number: the OCP (horizon, weights, command limits,
+/// the centroidal model kind: task.yaml, TaskSettings — the MPC clamps commands with
+/// TaskSettings::commands). The command's acceleration limit is here and not in task.yaml
+/// because it shapes the command between updates (the loop steps its tracked command by the
+/// time since the previous update), not the OCP itself.
 
 #include <string>
 
 #include "legged_nmpc/common/config.h"
-#include "legged_nmpc/ocp/centroidal_dynamics.h"
 #include "legged_nmpc/ocp/command_ramp.h"
+#include "legged_nmpc/solver/sqp_settings.h"
 
 namespace legged_nmpc {
 
@@ -44,26 +46,30 @@ struct ExternalForceEstimate {
   double max_vertical = 250.0;   ///< bound on |f_z| (N, ≥ 0; ~half the robot's weight)
 };
 
+/// The SQP defaults of the MPC: one real-time iteration per update on the calling thread, with
+/// the feedback gains in the policy; tolerances and line search = SqpSettings' defaults.
+inline SqpSettings realTimeIterationSqpSettings() {
+  SqpSettings s;
+  s.max_iterations = 1;
+  s.num_threads = 1;
+  s.use_feedback_policy = true;
+  return s;
+}
+
 /// MPC loop settings (see the file comment).
 struct MpcSettings {
   /// Update rate of the MPC (Hz); the closed loop solves every round(1000 / rate_hz) ms.
   double rate_hz = 100.0;
-  /// SQP iterations per update: 1 = real-time iteration (paper §4; the warm start makes one
-  /// Gauss-Newton step per 10 ms enough).
-  int sqp_iterations = 1;
+  /// The SQP of every update (`sqp:` in mpc.yaml): sqp.max_iterations iterations per update
+  /// (1 = real-time iteration, paper §4: the warm start makes one Gauss-Newton step per 10 ms
+  /// enough), sqp.num_threads for its per-node work (results identical for any count),
+  /// sqp.use_feedback_policy = put the Riccati gains into the policy (the WBC uses them only
+  /// when its use_feedback_gains is on), its tolerances and line search.
+  SqpSettings sqp = realTimeIterationSqpSettings();
   /// SQP iterations of the first update, which starts from a standing guess rather than a
-  /// shifted solution: it converges the plan before the first policy is used.
+  /// shifted solution: it converges the plan before the first policy is used. The MPC owns one
+  /// solver sized for max(sqp.max_iterations, initial_sqp_iterations).
   int initial_sqp_iterations = 10;
-  /// Threads of the SQP's per-node work (1 = the calling thread only; results identical).
-  int num_threads = 1;
-  /// Centroidal model of the OCP (overrides TaskSettings::centroidal_model). Full, because in
-  /// the closed loop the single rigid body misses the swing legs' momentum: trotting at
-  /// 0.5 m/s it pitched 0.03 rad nose-down on average and walked 14 % too fast; the full model
-  /// tracks within 6 % and costs about 10 % more CPU per update.
-  CentroidalModelKind dynamics = CentroidalModelKind::kFullCentroidal;
-  /// Return the Riccati feedback gains in the policy (the WBC uses them only when its
-  /// use_feedback_gains is on).
-  bool feedback_gains = true;
   /// Latency model of the closed loop (runner).
   LatencyMode latency_mode = LatencyMode::kFixed;
   /// Fixed latency (ms) with LatencyMode::kFixed: the solve time budget at 100 Hz.
@@ -109,14 +115,15 @@ struct MpcSettings {
   /// least 1. The one definition of the MPC period (closed loop, ROS nodes).
   long periodSteps(double dt) const;
   /// Throws std::invalid_argument naming the first field out of range (rate_hz in (0, 1000],
-  /// iterations and threads >= 1, latency_ms >= 0 and finite, initial_gait not empty,
-  /// gait_switch_lead_time >= 0 and finite, command_acceleration.linear and .yaw > 0,
-  /// external_force_estimate.gain in [0, 1] and its bounds >= 0 and finite).
+  /// sqp valid (SqpSettings::validate), initial_sqp_iterations >= 1, latency_ms >= 0 and
+  /// finite, initial_gait not empty, gait_switch_lead_time >= 0 and finite,
+  /// command_acceleration.linear and .yaw > 0, external_force_estimate.gain in [0, 1] and its
+  /// bounds >= 0 and finite).
   void validate() const;
 };
 
-/// Reads every MpcSettings field from the map @p node (keys = field names; dynamics "srbd" or
-/// "full", latency_mode "fixed" or "measured", command_acceleration a map {linear, yaw} of
+/// Reads every MpcSettings field from the map @p node (keys = field names; sqp a map read by
+/// loadSqpSettings, every SqpSettings key required; latency_mode "fixed" or "measured", command_acceleration a map {linear, yaw} of
 /// finite numbers > 0: 0 is an error, not "off"). Missing, unknown or malformed keys throw
 /// ConfigError naming the file and the key.
 MpcSettings loadMpcSettings(const ConfigNode& node);

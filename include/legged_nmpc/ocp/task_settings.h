@@ -56,7 +56,10 @@ struct CommandLimits {
 struct TaskSettings {
   double horizon = 1.0;     ///< T (s)
   double time_step = 0.015; ///< dt (s); N = round(T / dt) intervals
-  CentroidalModelKind centroidal_model = CentroidalModelKind::kSingleRigidBody;
+  /// The centroidal model of the OCP, which the MPC runs (its one owner). Full: in the closed
+  /// loop the single rigid body misses the swing legs' momentum (the 0.5 m/s trot pitched
+  /// 0.03 rad nose-down and walked 14 % too fast); full tracks within 6 % for ~10 % more CPU.
+  CentroidalModelKind centroidal_model = CentroidalModelKind::kFullCentroidal;
   TrackingWeights weights;
   RelaxedBarrierSettings barrier;        ///< μ = 0.1, δ = 5.0 (all soft constraints)
   /// Recenter every barrier about the tracking references (soft_constraints.h: a feasible

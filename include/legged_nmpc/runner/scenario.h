@@ -53,12 +53,13 @@ struct ScenarioPush {
   Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< N, world frame, at the base CoM
 };
 
-/// Overrides of MpcSettings (absent = mpc.yaml).
+/// Overrides of the MPC's settings (absent = the settings files): what the scenario's `mpc:`
+/// map sets, and where it lands.
 struct ScenarioMpcOverrides {
-  std::optional<double> rate_hz;
-  std::optional<int> sqp_iterations;
-  std::optional<double> latency_ms;
-  std::optional<std::string> dynamics;  ///< "srbd" | "full"
+  std::optional<double> rate_hz;        ///< MpcSettings::rate_hz
+  std::optional<int> sqp_iterations;    ///< MpcSettings::sqp.max_iterations (per update)
+  std::optional<double> latency_ms;     ///< MpcSettings::latency_ms (and latency_mode fixed)
+  std::optional<std::string> dynamics;  ///< "srbd" | "full": TaskSettings::centroidal_model
   std::optional<double> friction_coefficient;  ///< μ_c of the MPC's friction cone (> 0)
 };
 

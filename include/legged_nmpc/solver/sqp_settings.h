@@ -19,18 +19,9 @@ struct SqpSettings {
   double delta_tol = 1e-4;
   /// Converged when |φ_{i+1} − φ_i| < cost_tol and θ_{i+1} < g_min (docs/method_notes.md note 9; toolbox costTol).
   double cost_tol = 1e-4;
-  /// θ_max of Algorithm 1.
-  double g_max = 1e-2;
-  /// θ_min of Algorithm 1.
-  double g_min = 1e-6;
-  /// η of the Armijo condition (Algorithm 1 line 14).
-  double armijo_factor = 1e-4;
-  /// γ_θ = γ_φ of Algorithm 1 (docs/method_notes.md note 6).
-  double gamma_c = 1e-6;
-  /// γ_α: step-length backtracking factor, in (0, 1).
-  double alpha_decay = 0.5;
-  /// Smallest step length tried before the line search gives up.
-  double alpha_min = 1e-4;
+  /// The constants of the filter line search (Algorithm 1: θ_max, θ_min, η, γ, γ_α, α_min);
+  /// g_min is also the convergence test's bound on θ. YAML section `line_search`.
+  FilterLineSearchSettings line_search;
   /// Threads for the per-node work (LQ approximation, projection and back-substitution, with
   /// the Riccati recursion pipelined behind them; line-search evaluations), >= 1; the caller is
   /// one of them. Results are bit-identical for every thread count.
@@ -40,18 +31,6 @@ struct SqpSettings {
   /// Print one line per iteration to stdout (allocates; keep off in the control loop).
   bool verbose = false;
 
-  /// The line-search constants as FilterLineSearchSettings.
-  FilterLineSearchSettings lineSearch() const {
-    FilterLineSearchSettings s;
-    s.g_max = g_max;
-    s.g_min = g_min;
-    s.armijo_factor = armijo_factor;
-    s.gamma_c = gamma_c;
-    s.alpha_decay = alpha_decay;
-    s.alpha_min = alpha_min;
-    return s;
-  }
-
   /// Throws std::invalid_argument naming the first field out of range (max_iterations >= 1,
   /// tolerances >= 0, 0 <= g_min <= g_max, 0 < alpha_decay < 1, 0 < alpha_min <= 1,
   /// num_threads >= 1).
@@ -60,8 +39,9 @@ struct SqpSettings {
 
 /// Reads every SqpSettings field from the map @p node; all keys are required and an unknown,
 /// missing or malformed key (or a value validate() rejects) throws ConfigError naming the file
-/// and the key. Keys are the field names: max_iterations, delta_tol, cost_tol, g_max, g_min,
-/// armijo_factor, gamma_c, alpha_decay, alpha_min, num_threads, use_feedback_policy, verbose.
+/// and the key. Keys are the field names: max_iterations, delta_tol, cost_tol, line_search
+/// (a map: g_max, g_min, armijo_factor, gamma_c, alpha_decay, alpha_min), num_threads,
+/// use_feedback_policy, verbose.
 SqpSettings loadSqpSettings(const ConfigNode& node);
 
 }  // namespace legged_nmpc

@@ -109,7 +109,6 @@ class SqpSolver {
 
   const ShootingProblem& problem_;
   const SqpSettings settings_;
-  const FilterLineSearchSettings line_search_settings_;
   const int n_, nx_, nu_, nc_max_;
   const LqDimensions dims_;
   LqProblem lq_;          // LQ approximation of the last iteration
