@@ -7,6 +7,7 @@
 /// twist): [v_WB; omega_WB] = A_b^-1 (h - A_j v_j).
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross
 #include <type_traits>
 
 #include "legged_nmpc/common/check.h"

@@ -7,6 +7,7 @@
 /// (Featherstone); the base's body twist is [R_WB^T v_WB; R_WB^T omega_WB].
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross
 #include <stdexcept>
 #include <string>
 #include <type_traits>

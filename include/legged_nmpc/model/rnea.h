@@ -7,6 +7,7 @@
 /// origin (world)]; the rest are joint torques (nj, leg order).
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross
 
 #include "legged_nmpc/model/kinematics.h"
 #include "legged_nmpc/model/robot_data.h"

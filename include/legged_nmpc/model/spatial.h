@@ -12,6 +12,7 @@
 /// Every function works on fixed-size types only, so nothing here ever allocates.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // MatrixBase::cross is declared in Core but defined here
 #include <cmath>
 
 namespace legged_nmpc {
