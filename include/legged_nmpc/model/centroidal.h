@@ -181,4 +181,25 @@ Vector6Tpl<Scalar> baseTwistFromMomentum(const RobotModel& model, RobotDataTpl<S
   return computeBaseTwistFromMomentum(model, data, h, v_j);
 }
 
+// Scalar = double with Eigen::VectorXd arguments is compiled once in the core
+// (src/model/algorithms.cpp, which defines LEGGED_NMPC_MODEL_EXPLICIT_INSTANTIATION to hide
+// these declarations): callers with exactly these types link to that copy instead of
+// instantiating the bodies. Other argument types (AD scalars, fixed-size vectors, blocks)
+// instantiate in the caller; so do (compute)baseTwistFromMomentum, whose callers pass
+// fixed-size h and block v_j.
+#ifndef LEGGED_NMPC_MODEL_EXPLICIT_INSTANTIATION
+extern template const Vector3Tpl<double>& centerOfMass<double, Eigen::VectorXd>(
+    const RobotModel&, RobotDataTpl<double>&, const Eigen::MatrixBase<Eigen::VectorXd>&);
+extern template const Vector3Tpl<double>& centerOfMass<double, Eigen::VectorXd, Eigen::VectorXd>(
+    const RobotModel&, RobotDataTpl<double>&, const Eigen::MatrixBase<Eigen::VectorXd>&,
+    const Eigen::MatrixBase<Eigen::VectorXd>&);
+extern template const Eigen::Matrix<double, 6, Eigen::Dynamic>&
+centroidalMomentumMatrix<double, Eigen::VectorXd>(const RobotModel&, RobotDataTpl<double>&,
+                                                  const Eigen::MatrixBase<Eigen::VectorXd>&);
+extern template const Vector6Tpl<double>&
+centroidalMomentum<double, Eigen::VectorXd, Eigen::VectorXd>(
+    const RobotModel&, RobotDataTpl<double>&, const Eigen::MatrixBase<Eigen::VectorXd>&,
+    const Eigen::MatrixBase<Eigen::VectorXd>&);
+#endif
+
 }  // namespace legged_nmpc

@@ -68,4 +68,14 @@ const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& crba(
   return M;
 }
 
+// Scalar = double with an Eigen::VectorXd q is compiled once in the core
+// (src/model/algorithms.cpp, which defines LEGGED_NMPC_MODEL_EXPLICIT_INSTANTIATION to hide
+// this declaration): callers with exactly this type link to that copy instead of instantiating
+// the body. Other argument types (AD scalars, fixed-size vectors, blocks) instantiate in the
+// caller.
+#ifndef LEGGED_NMPC_MODEL_EXPLICIT_INSTANTIATION
+extern template const Eigen::MatrixXd& crba<double, Eigen::VectorXd>(
+    const RobotModel&, RobotDataTpl<double>&, const Eigen::MatrixBase<Eigen::VectorXd>&);
+#endif
+
 }  // namespace legged_nmpc

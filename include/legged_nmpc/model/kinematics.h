@@ -227,4 +227,30 @@ const std::vector<Vector6Tpl<Scalar>>& footBiasAccelerations(
   return data.a_WF_bias;
 }
 
+// Scalar = double with Eigen::VectorXd arguments is compiled once in the core
+// (src/model/algorithms.cpp, which defines LEGGED_NMPC_MODEL_EXPLICIT_INSTANTIATION to hide
+// these declarations): callers with exactly these types link to that copy instead of
+// instantiating the bodies. Other argument types (AD scalars, fixed-size vectors, blocks)
+// instantiate in the caller. The small accessors (framePlacement, framePosition, legJacobian)
+// stay inline.
+#ifndef LEGGED_NMPC_MODEL_EXPLICIT_INSTANTIATION
+extern template const std::vector<SE3Tpl<double>>& forwardKinematics<double, Eigen::VectorXd>(
+    const RobotModel&, RobotDataTpl<double>&, const Eigen::MatrixBase<Eigen::VectorXd>&);
+extern template const std::vector<SE3Tpl<double>>&
+forwardKinematics<double, Eigen::VectorXd, Eigen::VectorXd>(
+    const RobotModel&, RobotDataTpl<double>&, const Eigen::MatrixBase<Eigen::VectorXd>&,
+    const Eigen::MatrixBase<Eigen::VectorXd>&);
+extern template const std::vector<Vector3Tpl<double>>& footPositions<double>(
+    const RobotModel&, RobotDataTpl<double>&);
+extern template const std::vector<Eigen::Matrix<double, 6, Eigen::Dynamic>>&
+computeFootJacobians<double>(const RobotModel&, RobotDataTpl<double>&);
+extern template const std::vector<Eigen::Matrix<double, 6, Eigen::Dynamic>>&
+footJacobians<double, Eigen::VectorXd>(const RobotModel&, RobotDataTpl<double>&,
+                                       const Eigen::MatrixBase<Eigen::VectorXd>&);
+extern template const std::vector<Vector6Tpl<double>>&
+footBiasAccelerations<double, Eigen::VectorXd, Eigen::VectorXd>(
+    const RobotModel&, RobotDataTpl<double>&, const Eigen::MatrixBase<Eigen::VectorXd>&,
+    const Eigen::MatrixBase<Eigen::VectorXd>&);
+#endif
+
 }  // namespace legged_nmpc

@@ -110,4 +110,21 @@ const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& computeGeneralizedGravity(
   return data.g;
 }
 
+// Scalar = double with Eigen::VectorXd arguments is compiled once in the core
+// (src/model/algorithms.cpp, which defines LEGGED_NMPC_MODEL_EXPLICIT_INSTANTIATION to hide
+// these declarations): callers with exactly these types link to that copy instead of
+// instantiating the bodies. Other argument types (AD scalars, fixed-size vectors, blocks)
+// instantiate in the caller.
+#ifndef LEGGED_NMPC_MODEL_EXPLICIT_INSTANTIATION
+extern template const Eigen::VectorXd&
+rnea<double, Eigen::VectorXd, Eigen::VectorXd, Eigen::VectorXd>(
+    const RobotModel&, RobotDataTpl<double>&, const Eigen::MatrixBase<Eigen::VectorXd>&,
+    const Eigen::MatrixBase<Eigen::VectorXd>&, const Eigen::MatrixBase<Eigen::VectorXd>&);
+extern template const Eigen::VectorXd& nonLinearEffects<double, Eigen::VectorXd, Eigen::VectorXd>(
+    const RobotModel&, RobotDataTpl<double>&, const Eigen::MatrixBase<Eigen::VectorXd>&,
+    const Eigen::MatrixBase<Eigen::VectorXd>&);
+extern template const Eigen::VectorXd& computeGeneralizedGravity<double, Eigen::VectorXd>(
+    const RobotModel&, RobotDataTpl<double>&, const Eigen::MatrixBase<Eigen::VectorXd>&);
+#endif
+
 }  // namespace legged_nmpc

@@ -28,24 +28,7 @@ class RobotDataTpl {
   using SE3 = SE3Tpl<Scalar>;
   using Inertia = InertiaTpl<Scalar>;
 
-  explicit RobotDataTpl(const RobotModel& model)
-      : liMi(model.numBodies()),
-        oMi(model.numBodies()),
-        v(model.numBodies(), Vector6::Zero()),
-        a(model.numBodies(), Vector6::Zero()),
-        f(model.numBodies(), Vector6::Zero()),
-        Ycrb(model.numBodies()),
-        mc_sub(model.numBodies(), Vector3::Zero()),
-        I_sub(model.numBodies(), Matrix3::Zero()),
-        p_WF(model.numLegs(), Vector3::Zero()),
-        J_WF(model.numLegs(), Matrix6X::Zero(6, model.nv())),
-        J_leg(model.numLegs(), Matrix3::Zero()),
-        a_WF_bias(model.numLegs(), Vector6::Zero()),
-        tau(VectorX::Zero(model.nv())),
-        nle(VectorX::Zero(model.nv())),
-        g(VectorX::Zero(model.nv())),
-        M(MatrixX::Zero(model.nv(), model.nv())),
-        Ag(Matrix6X::Zero(6, model.nv())) {}
+  explicit RobotDataTpl(const RobotModel& model);
 
   // --- kinematics (forwardKinematics) ---
   std::vector<SE3> liMi;  ///< per body: body frame in the parent body frame (base: in world)
@@ -81,7 +64,36 @@ class RobotDataTpl {
   Vector6 hg = Vector6::Zero();     ///< centroidal momentum [m v_com; L_com] (world) (6)
 };
 
+// Defined outside the class body (so not implicitly inline): for Scalar = double, callers then
+// link to the copy compiled in the core instead of instantiating it (extern template below).
+template <typename Scalar_>
+RobotDataTpl<Scalar_>::RobotDataTpl(const RobotModel& model)
+    : liMi(model.numBodies()),
+      oMi(model.numBodies()),
+      v(model.numBodies(), Vector6::Zero()),
+      a(model.numBodies(), Vector6::Zero()),
+      f(model.numBodies(), Vector6::Zero()),
+      Ycrb(model.numBodies()),
+      mc_sub(model.numBodies(), Vector3::Zero()),
+      I_sub(model.numBodies(), Matrix3::Zero()),
+      p_WF(model.numLegs(), Vector3::Zero()),
+      J_WF(model.numLegs(), Matrix6X::Zero(6, model.nv())),
+      J_leg(model.numLegs(), Matrix3::Zero()),
+      a_WF_bias(model.numLegs(), Vector6::Zero()),
+      tau(VectorX::Zero(model.nv())),
+      nle(VectorX::Zero(model.nv())),
+      g(VectorX::Zero(model.nv())),
+      M(MatrixX::Zero(model.nv(), model.nv())),
+      Ag(Matrix6X::Zero(6, model.nv())) {}
+
 /// The double-precision workspace.
 using RobotData = RobotDataTpl<double>;
+
+// RobotDataTpl<double> is compiled once in the core (src/model/algorithms.cpp, which defines
+// LEGGED_NMPC_MODEL_EXPLICIT_INSTANTIATION to hide this declaration); other scalars (AD)
+// instantiate in the caller.
+#ifndef LEGGED_NMPC_MODEL_EXPLICIT_INSTANTIATION
+extern template class RobotDataTpl<double>;
+#endif
 
 }  // namespace legged_nmpc
