@@ -266,7 +266,7 @@ class MpcNode {
     } else {
       ++consecutive_failures_;
       ROS_WARN_THROTTLE(1.0, "mpc: update at %.3f s: %s (%s); the previous policy stays", t,
-                        to_string(info.status), to_string(info.sqp_status).c_str());
+                        to_string(info.status), to_string(info.sqp_status));
     }
     // Published also after a failed update (the previous policy, valid or not): in lockstep
     // the wbc waits for every tick's answer.

@@ -148,7 +148,7 @@ void printIterations(const SqpResult& r) {
                 s.constraint_violation, s.step_rms, s.alpha, s.total_ms);
   }
   std::printf("  status %s after %d iterations: cost %.6f, theta %.3e, %.1f ms\n",
-              to_string(r.status).c_str(), r.iterations, r.cost, r.constraint_violation,
+              to_string(r.status), r.iterations, r.cost, r.constraint_violation,
               r.total_ms);
 }
 
@@ -181,7 +181,7 @@ void printSummary(const LocomotionProblem& problem, const SqpResult& r) {
 
 std::string outcome(const SqpResult& r) {
   if (r.status == SqpStatus::kConverged) return std::to_string(r.iterations);
-  return to_string(r.status) + " (" + std::to_string(r.iterations) + ")";
+  return std::string(to_string(r.status)) + " (" + std::to_string(r.iterations) + ")";
 }
 
 void runStudy(LocomotionProblem& problem, SqpSolver& solver, const StateVector& s_best) {

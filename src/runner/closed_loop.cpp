@@ -371,7 +371,7 @@ void ClosedLoop::writeCsvRow(std::FILE* f, const RunSample& s, const std::string
   std::fprintf(f, ",%.4f,%.4f,%.4f", x_plan(state_index::kBasePosition + 2),
                x_plan(state_index::kComVelocity), x_plan(state_index::kComVelocity + 1));
   const MpcUpdateInfo& mpc = mpc_->info();
-  std::fprintf(f, ",%.3f,%s,%s,%s", mpc.solve_ms, to_string(mpc.sqp_status).c_str(),
+  std::fprintf(f, ",%.3f,%s,%s,%s", mpc.solve_ms, to_string(mpc.sqp_status),
                to_string(mpc.status), to_string(wbc_status));
   std::fprintf(f, ",%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%.4f", q_(0), q_(1), q_(2), q_(3),
                q_(4), q_(5), v_(0), v_(1), v_(2));

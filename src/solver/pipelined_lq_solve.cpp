@@ -19,11 +19,8 @@ double milliseconds(Clock::time_point a, Clock::time_point b) {
 
 // Time of a backward step / time of the LQ approximation + projection of a stage, used to
 // split the stages in PipelinedLqSolver::solve(). The per-stage ratio alone does not give the
-// best split (with both threads busy a stage costs ~15 % more, shared memory bandwidth), so it
-// is found by timing, 2 threads, interleaved runs, medians in ms (SRBD / full):
-//   backward step 4.2 us: 0.12: 1.13, 0.2: 1.10, 0.3: 1.06, 0.4: 1.16, 0.5: 1.22 (SRBD);
-//   backward step 3.6 us (gains kept transposed, W_xx formed in P_k), four runs each:
-//   0.15: 0.98 / 1.18, 0.22: 0.94 / 1.18, 0.3: 0.97 / 1.25.
+// best split (with both threads busy a stage costs more: shared memory bandwidth), so it was
+// chosen by timing BM_SqpIterationTrot*/2 over ratios 0.12-0.5 (README.md "Benchmarks").
 constexpr double kBackwardToStageRatio = 0.22;
 
 // Spin-wait step for a flag another thread of the pool sets within microseconds.

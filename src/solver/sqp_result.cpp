@@ -38,7 +38,7 @@ void printIterationStats(int iteration, const SqpIterationStats& s) {
   std::printf(
       "%4d %13.6e %10.3e %11.3e %10.3e %8.5f %10s %14s %6.3f %6.3f %6.3f %6.3f %6.3f %7.3f\n",
       iteration + 1, s.cost, s.constraint_violation, s.directional_derivative, s.step_rms,
-      s.alpha, to_string(s.step_type), to_string(s.qp_status).c_str(), s.lq_approximation_ms,
+      s.alpha, to_string(s.step_type), to_string(s.qp_status), s.lq_approximation_ms,
       s.projection_ms, s.factorization_ms, s.riccati_ms, s.line_search_ms, s.total_ms);
 }
 

@@ -88,7 +88,7 @@ const Solves& solves(CentroidalModelKind kind) {
   const PlanSummary& s = out->ideal_summary;
   std::printf("[%s] stance ideal guess: %s after %d iterations, theta %.3g, normal forces "
               "%.4f..%.4f N (mg/4 = %.4f), max tangential %.3g N, max |v_j| %.3g rad/s\n",
-              name, to_string(out->ideal.status).c_str(), out->ideal.iterations,
+              name, to_string(out->ideal.status), out->ideal.iterations,
               out->ideal.constraint_violation, s.min_normal_force, s.max_normal_force,
               stance.mass() * 9.81 / 4, s.max_tangential_force, s.max_joint_velocity);
   settings.max_iterations = 50;
@@ -102,10 +102,10 @@ const Solves& solves(CentroidalModelKind kind) {
     out->ones = solver.solve(x0, xo, uo);
   }
   std::printf("[%s] stance zero guess: %s after %d iterations, theta %.3g\n", name,
-              to_string(out->zero.status).c_str(), out->zero.iterations,
+              to_string(out->zero.status), out->zero.iterations,
               out->zero.constraint_violation);
   std::printf("[%s] stance all-ones guess: %s after %d iterations, theta %.3g\n", name,
-              to_string(out->ones.status).c_str(), out->ones.iterations,
+              to_string(out->ones.status), out->ones.iterations,
               out->ones.constraint_violation);
 
   out->trot = std::make_unique<LocomotionProblem>(a.model, a.legs, task);
@@ -122,7 +122,7 @@ const Solves& solves(CentroidalModelKind kind) {
   std::printf("[%s] trot 0.5 m/s: %s after %d iterations, theta %.3g, max stance foot speed "
               "%.3g m/s, max swing force %.3g N, min friction margin %.3f N, final v_com x "
               "%.4f m/s, apex error %.4f m over %d swings\n",
-              name, to_string(out->trot_plan.status).c_str(), out->trot_plan.iterations,
+              name, to_string(out->trot_plan.status), out->trot_plan.iterations,
               out->trot_plan.constraint_violation, t.max_stance_foot_speed, t.max_swing_force,
               t.min_friction_margin, t.final_com_velocity.x(), t.max_apex_error, t.num_apexes);
   {

@@ -65,12 +65,12 @@ TEST(LqStage, ConstraintRowsChangeWithoutAllocation) {
 }
 
 TEST(QpStatus, EveryStatusHasAName) {
-  EXPECT_EQ(to_string(QpStatus::kSuccess), "kSuccess");
-  EXPECT_EQ(to_string(QpStatus::kRegularized), "kRegularized");
-  EXPECT_EQ(to_string(QpStatus::kNotPositiveDefinite), "kNotPositiveDefinite");
-  EXPECT_EQ(to_string(QpStatus::kRankDeficientConstraints), "kRankDeficientConstraints");
-  EXPECT_EQ(to_string(QpStatus::kNumericalFailure), "kNumericalFailure");
-  EXPECT_EQ(to_string(QpStatus::kInvalidDimensions), "kInvalidDimensions");
+  EXPECT_STREQ(to_string(QpStatus::kSuccess), "success");
+  EXPECT_STREQ(to_string(QpStatus::kRegularized), "regularized");
+  EXPECT_STREQ(to_string(QpStatus::kNotPositiveDefinite), "not_positive_definite");
+  EXPECT_STREQ(to_string(QpStatus::kRankDeficientConstraints), "rank_deficient_constraints");
+  EXPECT_STREQ(to_string(QpStatus::kNumericalFailure), "numerical_failure");
+  EXPECT_STREQ(to_string(QpStatus::kInvalidDimensions), "invalid_dimensions");
   EXPECT_TRUE(hasSolution(QpStatus::kRegularized));
   EXPECT_FALSE(hasSolution(QpStatus::kNumericalFailure));
 }

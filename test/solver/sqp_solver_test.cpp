@@ -587,11 +587,11 @@ TEST(SqpSolverInputs, RankDeficientEqualitiesAreAQpFailure) {
 }
 
 TEST(SqpStatus, NamesForLogs) {
-  EXPECT_EQ(to_string(SqpStatus::kConverged), "kConverged");
-  EXPECT_EQ(to_string(SqpStatus::kMaxIterations), "kMaxIterations");
-  EXPECT_EQ(to_string(SqpStatus::kLineSearchFailed), "kLineSearchFailed");
-  EXPECT_EQ(to_string(SqpStatus::kQpFailed), "kQpFailed");
-  EXPECT_EQ(to_string(SqpStatus::kNumericalFailure), "kNumericalFailure");
+  EXPECT_STREQ(to_string(SqpStatus::kConverged), "converged");
+  EXPECT_STREQ(to_string(SqpStatus::kMaxIterations), "max_iterations");
+  EXPECT_STREQ(to_string(SqpStatus::kLineSearchFailed), "line_search_failed");
+  EXPECT_STREQ(to_string(SqpStatus::kQpFailed), "qp_failed");
+  EXPECT_STREQ(to_string(SqpStatus::kNumericalFailure), "numerical_failure");
   EXPECT_TRUE(isUsable(SqpStatus::kMaxIterations));
   EXPECT_FALSE(isUsable(SqpStatus::kLineSearchFailed));
 }

@@ -113,8 +113,8 @@ const Eigen::Matrix<Scalar, 6, Eigen::Dynamic>& centroidalMomentumMatrix(
     const Vector3 a_W = data.oMi[b].R * model.jointAxis(b);
     const Vector3 r_j = data.oMi[b].p - p_WB;
     const Vector3 linear = a_W.cross(data.mc_sub[b] - r_j * model.subtreeMass(b));
-    A.template block<3, 1>(0, 5 + b) = linear;
-    A.template block<3, 1>(3, 5 + b) =
+    A.template block<3, 1>(0, jointIndexOfBody(b)) = linear;
+    A.template block<3, 1>(3, jointIndexOfBody(b)) =
         data.I_sub[b] * a_W - data.mc_sub[b].cross(a_W.cross(r_j)) - r_G.cross(linear);
   }
   return A;

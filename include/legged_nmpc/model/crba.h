@@ -42,7 +42,7 @@ const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& crba(
   const Matrix3Tpl<Scalar>& R_WB = data.oMi[0].R;
   auto& M = data.M;
   for (int b = model.numBodies() - 1; b > 0; --b) {
-    const int col = 5 + b;
+    const int col = jointIndexOfBody(b);
     // F = Ycrb_b S_b, carried up the chain: M(row(k), col) = S_k^T F in body k's frame.
     Vector6 S = Vector6::Zero();
     S.template tail<3>() = model.jointAxis(b).template cast<Scalar>();
@@ -52,9 +52,9 @@ const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& crba(
     while (model.parent(k) > 0) {
       F = data.liMi[k].actForce(F);
       k = model.parent(k);
-      M(5 + k, col) =
+      M(jointIndexOfBody(k), col) =
           model.jointAxis(k).template cast<Scalar>().dot(F.template tail<3>());
-      M(col, 5 + k) = M(5 + k, col);
+      M(col, jointIndexOfBody(k)) = M(jointIndexOfBody(k), col);
     }
     F = data.liMi[k].actForce(F);  // into the base frame, then world axes
     M.template block<3, 1>(0, col) = R_WB * F.template head<3>();

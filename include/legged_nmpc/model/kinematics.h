@@ -73,7 +73,7 @@ void forwardKinematicsPlacements(const RobotModel& model, RobotDataTpl<Scalar>& 
     const SE3& X = model.jointPlacement(b);
     const Eigen::Matrix3d& RS = model.jointRotationSin(b);
     const Eigen::Matrix3d& RC = model.jointRotationCos(b);
-    const Scalar s = sin(q(5 + b)), one_minus_c = Scalar(1) - cos(q(5 + b));
+    const Scalar s = sin(q(jointIndexOfBody(b))), one_minus_c = Scalar(1) - cos(q(jointIndexOfBody(b)));
     SE3Tpl<Scalar>& liMi = data.liMi[b];
     // Rodrigues with precomputed double factors: 18 scalar-times-double products.
     for (int r = 0; r < 3; ++r) {
@@ -111,7 +111,7 @@ const std::vector<SE3Tpl<Scalar>>& forwardKinematics(const RobotModel& model,
   data.v[0] = internal::baseBodyTwist(data.oMi[0].R, v);
   for (int b = 1; b < model.numBodies(); ++b) {
     data.v[b] = data.liMi[b].actInvMotion(data.v[model.parent(b)]);
-    data.v[b].template tail<3>() += model.jointAxis(b).template cast<Scalar>() * v(5 + b);
+    data.v[b].template tail<3>() += model.jointAxis(b).template cast<Scalar>() * v(jointIndexOfBody(b));
   }
   return data.oMi;
 }
@@ -169,8 +169,8 @@ const std::vector<Eigen::Matrix<Scalar, 6, Eigen::Dynamic>>& computeFootJacobian
     J.template block<3, 3>(3, 3).setIdentity();
     for (int b = model.footBody(leg); b > 0; b = model.parent(b)) {
       const Vector3Tpl<Scalar> axis_W = data.oMi[b].R * model.jointAxis(b);
-      J.template block<3, 1>(0, 5 + b) = axis_W.cross(p_WF - data.oMi[b].p);
-      J.template block<3, 1>(3, 5 + b) = axis_W;
+      J.template block<3, 1>(0, jointIndexOfBody(b)) = axis_W.cross(p_WF - data.oMi[b].p);
+      J.template block<3, 1>(3, jointIndexOfBody(b)) = axis_W;
     }
     data.J_leg[leg] = J.template block<3, kJointsPerLeg>(0, 6 + RobotModel::legJoint(leg, 0));
   }
@@ -210,7 +210,7 @@ const std::vector<Vector6Tpl<Scalar>>& footBiasAccelerations(
   data.a[0].template tail<3>().setZero();
   for (int b = 1; b < model.numBodies(); ++b) {
     Vector6Tpl<Scalar> S_qd = Vector6Tpl<Scalar>::Zero();
-    S_qd.template tail<3>() = model.jointAxis(b).template cast<Scalar>() * v(5 + b);
+    S_qd.template tail<3>() = model.jointAxis(b).template cast<Scalar>() * v(jointIndexOfBody(b));
     data.a[b] = data.liMi[b].actInvMotion(data.a[model.parent(b)]) +
                 crossMotion<Scalar>(data.v[b], S_qd);
   }

@@ -55,15 +55,15 @@ void rneaImpl(const RobotModel& model, RobotDataTpl<Scalar>& data,
     const int p = model.parent(b);
     const Vector3 axis = model.jointAxis(b).template cast<Scalar>();
     Vector6 S_qd = Vector6::Zero();
-    if (with_velocity) S_qd.template tail<3>() = axis * v(5 + b);
+    if (with_velocity) S_qd.template tail<3>() = axis * v(jointIndexOfBody(b));
     data.v[b] = data.liMi[b].actInvMotion(data.v[p]) + S_qd;
     data.a[b] = data.liMi[b].actInvMotion(data.a[p]) + crossMotion<Scalar>(data.v[b], S_qd);
-    if (with_acceleration) data.a[b].template tail<3>() += axis * a(5 + b);
+    if (with_acceleration) data.a[b].template tail<3>() += axis * a(jointIndexOfBody(b));
     const InertiaTpl<Scalar> Y = model.bodyInertia(b).template cast<Scalar>();
     data.f[b] = Y * data.a[b] + crossForce<Scalar>(data.v[b], Y * data.v[b]);
   }
   for (int b = model.numBodies() - 1; b > 0; --b) {
-    tau_out(5 + b) = model.jointAxis(b).template cast<Scalar>().dot(data.f[b].template tail<3>());
+    tau_out(jointIndexOfBody(b)) = model.jointAxis(b).template cast<Scalar>().dot(data.f[b].template tail<3>());
     data.f[model.parent(b)] += data.liMi[b].actForce(data.f[b]);
   }
   // Base wrench from its own frame to world axes (still about the base origin).

@@ -21,6 +21,15 @@
 
 namespace legged_nmpc {
 
+/// Coordinates of the floating base at the front of q and v: q = [p_WB (3), θ_WB ZYX (3), q_j],
+/// v = [v_WB (3), ω_WB (3), v_j] (README.md "Conventions").
+inline constexpr int kFloatingBaseDofs = 6;
+
+/// Index in q and v (and the row/column of M, of a Jacobian, of the centroidal momentum matrix)
+/// of the joint that moves body @p body (1 .. numBodies() - 1; body 0 is the base, which has
+/// no joint): the floating-base coordinates come first, then the joints in body order.
+constexpr int jointIndexOfBody(int body) { return kFloatingBaseDofs + body - 1; }
+
 /// Everything the RobotModel is built from; the URDF loader fills it, tests may build toy ones.
 struct RobotModelDescription {
   /// A rigid body after fixed-joint merging. Body 0 (the base) has no joint.
@@ -54,8 +63,8 @@ class RobotModel {
   /// std::invalid_argument naming desc.source on inconsistency.
   explicit RobotModel(RobotModelDescription desc);
 
-  int nq() const { return 6 + nj(); }
-  int nv() const { return 6 + nj(); }
+  int nq() const { return kFloatingBaseDofs + nj(); }
+  int nv() const { return kFloatingBaseDofs + nj(); }
   int nj() const { return static_cast<int>(joint_names_.size()); }
   int numBodies() const { return static_cast<int>(bodies_.size()); }
   int numLegs() const { return static_cast<int>(leg_names_.size()); }

@@ -19,23 +19,24 @@ enum class QpStatus {
   kInvalidDimensions,         ///< Problem/solution dimensions do not match the solver's.
 };
 
-/// Human-readable name ("kSuccess", ...) for logs.
-inline std::string to_string(QpStatus status) {
+/// Name for logs and diagnostics ("success", "regularized", ...; snake case, as every status
+/// enum of the library).
+inline const char* to_string(QpStatus status) {
   switch (status) {
     case QpStatus::kSuccess:
-      return "kSuccess";
+      return "success";
     case QpStatus::kRegularized:
-      return "kRegularized";
+      return "regularized";
     case QpStatus::kNotPositiveDefinite:
-      return "kNotPositiveDefinite";
+      return "not_positive_definite";
     case QpStatus::kRankDeficientConstraints:
-      return "kRankDeficientConstraints";
+      return "rank_deficient_constraints";
     case QpStatus::kNumericalFailure:
-      return "kNumericalFailure";
+      return "numerical_failure";
     case QpStatus::kInvalidDimensions:
-      return "kInvalidDimensions";
+      return "invalid_dimensions";
   }
-  return "QpStatus(" + std::to_string(static_cast<int>(status)) + ")";
+  return "unknown";
 }
 
 /// True for the statuses that come with a usable solution (kSuccess, kRegularized).

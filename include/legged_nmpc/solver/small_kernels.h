@@ -7,8 +7,8 @@
 ///   lower triangle.
 ///   Register-blocked in 12 x 4 tiles of C: per k, three vector loads of a column of X and four
 ///   broadcasts of Y's entries, twelve fused multiply-adds into twelve accumulators that stay in
-///   registers for the whole k loop (eight, in 8 x 4 tiles, left the FMA units waiting on their
-///   latency: G = [B A]^T P, 34 x 24 x 24, 1.1 -> 0.9 us). Rows are processed in tiles of 12,
+///   registers for the whole k loop (eight, in 8 x 4 tiles, leave the FMA units waiting on their
+///   latency). Rows are processed in tiles of 12,
 ///   then at most one of 8, then 4; 1..3 rows left over are the tail of a 4-row tile that ends
 ///   at the last row (its first rows recomputed, not stored), so no padding is needed and nothing
 ///   outside the matrices is read or written. (Without AVX the twelve accumulators spill: the
@@ -20,7 +20,7 @@
 /// pairs of SSE2 operations otherwise, scalar loops on other compilers; no intrinsics, no
 /// alignment requirements. All pointers are raw column-major storage with leading dimensions
 /// (outer strides), which is what Eigen's MatrixXd and its blocks give (data(), outerStride()).
-/// Measured on the trot-shaped problem: the Riccati recursion went from 352 to ~250 us.
+/// What they gain is in README.md "Benchmarks" (BM_RiccatiTrot).
 
 #include <algorithm>
 #include <cmath>

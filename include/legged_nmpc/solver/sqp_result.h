@@ -24,21 +24,22 @@ enum class SqpStatus {
   kNumericalFailure,  ///< Non-finite data: initial state, guess, problem evaluation or QP.
 };
 
-/// Name of a status for logs ("kConverged", ...).
-inline std::string to_string(SqpStatus status) {
+/// Name for logs and diagnostics ("converged", "max_iterations", ...; snake case, as every
+/// status enum of the library).
+inline const char* to_string(SqpStatus status) {
   switch (status) {
     case SqpStatus::kConverged:
-      return "kConverged";
+      return "converged";
     case SqpStatus::kMaxIterations:
-      return "kMaxIterations";
+      return "max_iterations";
     case SqpStatus::kLineSearchFailed:
-      return "kLineSearchFailed";
+      return "line_search_failed";
     case SqpStatus::kQpFailed:
-      return "kQpFailed";
+      return "qp_failed";
     case SqpStatus::kNumericalFailure:
-      return "kNumericalFailure";
+      return "numerical_failure";
   }
-  return "SqpStatus(" + std::to_string(static_cast<int>(status)) + ")";
+  return "unknown";
 }
 
 /// True for the statuses whose iterate is a valid (possibly not converged) solution.
