@@ -135,7 +135,7 @@ const Solves& solves(CentroidalModelKind kind) {
     SqpSolver reference_solver(trot, tight);
     out->trot_reference = reference_solver.solve(x0, xg, ug);
     std::printf("[%s] trot reference: %s after %d iterations, theta %.3g\n", name,
-                to_string(out->trot_reference.status).c_str(), out->trot_reference.iterations,
+                to_string(out->trot_reference.status), out->trot_reference.iterations,
                 out->trot_reference.constraint_violation);
   }
   // Warm start: shift the converged plan by one node and re-solve (the trot summary above
@@ -148,7 +148,7 @@ const Solves& solves(CentroidalModelKind kind) {
   out->shift_u = ug;
   out->warm = solver.solve(x1, xg, ug);
   std::printf("[%s] warm start after a shift of %.4f s: %s after %d iterations\n", name, t1,
-              to_string(out->warm.status).c_str(), out->warm.iterations);
+              to_string(out->warm.status), out->warm.iterations);
   cache[index] = std::move(out);
   return *cache[index];
 }
