@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "legged_nmpc/common/config.h"
+
 namespace legged_nmpc {
 namespace {
 

@@ -6,6 +6,8 @@
 #include <random>
 #include <string>
 
+#include "legged_nmpc/common/config.h"
+
 namespace legged_nmpc {
 namespace {
 

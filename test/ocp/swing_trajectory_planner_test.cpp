@@ -7,6 +7,7 @@
 #include <string>
 
 #include "allocation_counter.h"
+#include "legged_nmpc/common/config.h"
 #include "legged_nmpc/ocp/gait_schedule.h"
 
 namespace legged_nmpc {

@@ -10,7 +10,6 @@
 #include <array>
 #include <cstdint>
 #include <optional>
-#include <stdexcept>
 #include <string>
 
 #include "legged_nmpc/ocp/state_input_layout.h"
@@ -45,50 +44,12 @@ class ContactFlags {
   /// Parses a mode name ("STANCE", "FLY", or leg names in leg order joined by '_', e.g.
   /// "LF_RF_RH"). Returns nullopt for anything else: an unknown leg, a repeated leg, legs out
   /// of order, an empty part, or all four legs spelled out (write STANCE).
-  static std::optional<ContactFlags> tryParse(const std::string& name) {
-    if (name == "STANCE") return stance();
-    if (name == "FLY") return fly();
-    ContactFlags flags;
-    int next_leg = 0;  // legs must appear in leg order, which also rules out repetitions
-    std::size_t begin = 0;
-    while (begin <= name.size()) {
-      std::size_t end = name.find('_', begin);
-      if (end == std::string::npos) end = name.size();
-      const std::string part = name.substr(begin, end - begin);
-      int leg = next_leg;
-      while (leg < kNumLegs && part != kLegNames[leg]) ++leg;
-      if (leg == kNumLegs) return std::nullopt;
-      flags.setContact(leg, true);
-      next_leg = leg + 1;
-      begin = end + 1;
-    }
-    if (flags == stance()) return std::nullopt;
-    return flags;
-  }
+  static std::optional<ContactFlags> tryParse(const std::string& name);
   /// As tryParse, but throws std::invalid_argument naming the bad name.
-  static ContactFlags parse(const std::string& name) {
-    const std::optional<ContactFlags> flags = tryParse(name);
-    if (!flags) {
-      throw std::invalid_argument(
-          "unknown mode name '" + name +
-          "'; hint: write the feet IN CONTACT in leg order LF, RF, LH, RH joined by '_' "
-          "(e.g. LF_RH), STANCE for all four, FLY for none");
-    }
-    return *flags;
-  }
+  static ContactFlags parse(const std::string& name);
 
   /// Canonical name ("STANCE", "FLY", "LF_RH", ...); parse(name()) == *this.
-  std::string name() const {
-    if (*this == stance()) return "STANCE";
-    if (*this == fly()) return "FLY";
-    std::string out;
-    for (int leg = 0; leg < kNumLegs; ++leg) {
-      if (!inContact(leg)) continue;
-      if (!out.empty()) out += '_';
-      out += kLegNames[leg];
-    }
-    return out;
-  }
+  std::string name() const;
 
   /// True if foot @p leg (0..3) is in contact. No range check (hot path).
   constexpr bool inContact(int leg) const { return (bits_ >> leg) & 1u; }

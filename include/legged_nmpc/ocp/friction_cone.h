@@ -27,13 +27,12 @@
 
 #include <Eigen/Core>
 #include <cmath>
-#include <limits>
-#include <stdexcept>
 
-#include "legged_nmpc/common/config.h"
 #include "legged_nmpc/ocp/relaxed_barrier.h"
 
 namespace legged_nmpc {
+
+class ConfigNode;
 
 /// Parameters of the friction cone.
 struct FrictionConeSettings {
@@ -64,15 +63,7 @@ class FrictionCone {
  public:
   /// Throws std::invalid_argument unless μ_c > 0 and ε > 0 (and the barrier's μ, δ > 0).
   explicit FrictionCone(const FrictionConeSettings& settings = {},
-                        const RelaxedBarrierSettings& barrier = {})
-      : mu_c_(settings.friction_coefficient), eps_(settings.regularization), barrier_(barrier) {
-    if (!(mu_c_ > 0.0) || !std::isfinite(mu_c_)) {
-      throw std::invalid_argument("FrictionCone: friction_coefficient must be a finite number > 0");
-    }
-    if (!(eps_ > 0.0) || !std::isfinite(eps_)) {
-      throw std::invalid_argument("FrictionCone: regularization must be a finite number > 0");
-    }
-  }
+                        const RelaxedBarrierSettings& barrier = {});
 
   /// h(f) = μ_c f_z − sqrt(f_x² + f_y² + ε) (N); ≥ 0 inside the cone.
   double value(const Eigen::Vector3d& f) const { return mu_c_ * f.z() - radius(f); }
@@ -133,32 +124,12 @@ class FrictionCone {
 class NormalForceBounds {
  public:
   /// Throws std::invalid_argument unless f_min < f_max (and the barrier's μ, δ > 0).
-  NormalForceBounds(double min_force, double max_force, const RelaxedBarrierSettings& barrier = {})
-      : min_(min_force), max_(max_force), barrier_(barrier) {
-    if (!(min_ < max_)) {
-      throw std::invalid_argument("NormalForceBounds: min_force must be < max_force");
-    }
-  }
+  NormalForceBounds(double min_force, double max_force, const RelaxedBarrierSettings& barrier = {});
 
   /// Penalty B(f_z − f_min) + B(f_max − f_z).
   double barrierValue(const Eigen::Vector3d& f) const { return barrierModel(f).value; }
   /// Quadratic model of the penalty w.r.t. f (exact: the bounds are linear in f).
-  ForceQuadraticModel barrierModel(const Eigen::Vector3d& f) const {
-    ForceQuadraticModel model;
-    if (std::isfinite(min_)) {
-      const BarrierExpansion b = barrier_.expansion(f.z() - min_);
-      model.value += b.value;
-      model.gradient.z() += b.first;
-      model.hessian(2, 2) += b.second;
-    }
-    if (std::isfinite(max_)) {
-      const BarrierExpansion b = barrier_.expansion(max_ - f.z());
-      model.value += b.value;
-      model.gradient.z() -= b.first;
-      model.hessian(2, 2) += b.second;
-    }
-    return model;
-  }
+  ForceQuadraticModel barrierModel(const Eigen::Vector3d& f) const;
 
   /// f_min (N).
   double min_force() const { return min_; }

@@ -6,17 +6,15 @@
 /// [switching_times[k], switching_times[k+1]) of a cycle; switching_times[0] = 0 and the cycle
 /// duration is switching_times.back(). Repeating the cycle gives the gait.
 
-#include <algorithm>
-#include <cmath>
-#include <stdexcept>
+#include <array>
 #include <string>
-#include <utility>
 #include <vector>
 
-#include "legged_nmpc/common/config.h"
 #include "legged_nmpc/ocp/contact_flags.h"
 
 namespace legged_nmpc {
+
+class ConfigNode;
 
 /// One cycle of a periodic contact sequence. Immutable after construction.
 class Gait {
@@ -24,40 +22,7 @@ class Gait {
   /// Validates and stores the cycle. Throws std::invalid_argument unless: @p modes is not
   /// empty, @p switching_times has modes.size() + 1 entries, switching_times[0] == 0 and the
   /// times are finite and strictly increasing.
-  Gait(std::string name, std::vector<ContactFlags> modes, std::vector<double> switching_times)
-      : name_(std::move(name)),
-        modes_(std::move(modes)),
-        switching_times_(std::move(switching_times)) {
-    if (modes_.empty()) throw std::invalid_argument("gait '" + name_ + "': no modes");
-    if (switching_times_.size() != modes_.size() + 1) {
-      throw std::invalid_argument("gait '" + name_ + "': " + std::to_string(modes_.size()) +
-                                  " modes need " + std::to_string(modes_.size() + 1) +
-                                  " switching times (one cycle, from 0 to the cycle duration), "
-                                  "got " + std::to_string(switching_times_.size()));
-    }
-    if (switching_times_.front() != 0.0) {
-      throw std::invalid_argument("gait '" + name_ +
-                                  "': the switching times must start at 0, got " +
-                                  std::to_string(switching_times_.front()));
-    }
-    for (std::size_t k = 1; k < switching_times_.size(); ++k) {
-      if (!std::isfinite(switching_times_[k]) ||
-          !(switching_times_[k] > switching_times_[k - 1])) {
-        throw std::invalid_argument("gait '" + name_ +
-                                    "': the switching times must be strictly increasing, but "
-                                    "entry " + std::to_string(k) + " (" +
-                                    std::to_string(switching_times_[k]) + ") does not exceed "
-                                    "entry " + std::to_string(k - 1) + " (" +
-                                    std::to_string(switching_times_[k - 1]) + ")");
-      }
-    }
-    for (int leg = 0; leg < kNumLegs; ++leg) {
-      leg_changes_[leg] = false;
-      for (const ContactFlags& mode : modes_) {
-        leg_changes_[leg] = leg_changes_[leg] || mode.inContact(leg) != modes_[0].inContact(leg);
-      }
-    }
-  }
+  Gait(std::string name, std::vector<ContactFlags> modes, std::vector<double> switching_times);
 
   /// Name in the library ("trot", ...).
   const std::string& name() const { return name_; }
@@ -94,52 +59,23 @@ class GaitLibrary {
   GaitLibrary() = default;
 
   /// Adds @p gait; throws std::invalid_argument if a gait of that name exists.
-  void add(Gait gait) {
-    if (contains(gait.name())) {
-      throw std::invalid_argument("gait '" + gait.name() + "' is defined twice");
-    }
-    gaits_.push_back(std::move(gait));
-  }
+  void add(Gait gait);
   /// True if a gait called @p name exists.
   bool contains(const std::string& name) const { return indexOf(name) >= 0; }
   /// Index of gait @p name in gaits(), or -1.
-  int indexOf(const std::string& name) const {
-    for (std::size_t i = 0; i < gaits_.size(); ++i) {
-      if (gaits_[i].name() == name) return static_cast<int>(i);
-    }
-    return -1;
-  }
+  int indexOf(const std::string& name) const;
   /// The gait called @p name; throws std::invalid_argument listing the known gaits otherwise.
-  const Gait& at(const std::string& name) const {
-    const int index = indexOf(name);
-    if (index < 0) {
-      throw std::invalid_argument("unknown gait '" + name + "' (known gaits: " + joinedNames() +
-                                  ")");
-    }
-    return gaits_[index];
-  }
+  const Gait& at(const std::string& name) const;
   /// All gaits, in file order.
   const std::vector<Gait>& gaits() const { return gaits_; }
   /// Names of all gaits, in file order.
-  std::vector<std::string> names() const {
-    std::vector<std::string> out;
-    for (const Gait& gait : gaits_) out.push_back(gait.name());
-    return out;
-  }
+  std::vector<std::string> names() const;
   /// The names, comma-separated (for error messages).
-  std::string joinedNames() const {
-    std::string out;
-    for (const Gait& gait : gaits_) out += (out.empty() ? "" : ", ") + gait.name();
-    return out;
-  }
+  std::string joinedNames() const;
   /// Number of gaits.
   int size() const { return static_cast<int>(gaits_.size()); }
   /// Longest cycle duration of all gaits (s); 0 for an empty library.
-  double maxDuration() const {
-    double out = 0.0;
-    for (const Gait& gait : gaits_) out = std::max(out, gait.duration());
-    return out;
-  }
+  double maxDuration() const;
 
  private:
   std::vector<Gait> gaits_;

@@ -14,8 +14,6 @@
 
 #include <algorithm>
 #include <limits>
-#include <stdexcept>
-#include <string>
 #include <vector>
 
 #include "legged_nmpc/ocp/contact_flags.h"
@@ -45,45 +43,16 @@ class ModeSchedule {
   explicit ModeSchedule(ContactFlags mode) : modes_{mode} {}
   /// From event times (n, strictly increasing, finite) and modes (n + 1). Equal consecutive
   /// modes are merged. Throws std::invalid_argument on a size mismatch or bad times.
-  ModeSchedule(const std::vector<double>& event_times, const std::vector<ContactFlags>& modes) {
-    if (modes.size() != event_times.size() + 1) {
-      throw std::invalid_argument("ModeSchedule: " + std::to_string(event_times.size()) +
-                                  " event times need " + std::to_string(event_times.size() + 1) +
-                                  " modes, got " + std::to_string(modes.size()));
-    }
-    reset(modes[0]);
-    reserve(static_cast<int>(event_times.size()));
-    for (std::size_t i = 0; i < event_times.size(); ++i) appendEvent(event_times[i], modes[i + 1]);
-  }
+  ModeSchedule(const std::vector<double>& event_times, const std::vector<ContactFlags>& modes);
 
   /// Makes the schedule "@p mode at all times", keeping the allocated capacity.
-  void reset(ContactFlags mode) {
-    event_times_.clear();
-    modes_.clear();
-    modes_.push_back(mode);
-  }
+  void reset(ContactFlags mode);
   /// Reserves room for @p num_events events so that appendEvent() does not allocate.
-  void reserve(int num_events) {
-    event_times_.reserve(num_events);
-    modes_.reserve(num_events + 1);
-  }
+  void reserve(int num_events);
   /// Switches to @p mode at @p time, which must be finite and later than the last event
   /// (std::invalid_argument otherwise). A mode equal to the current last mode is not a switch
   /// and is ignored. Does not allocate within the reserved capacity.
-  void appendEvent(double time, ContactFlags mode) {
-    if (!(time > -std::numeric_limits<double>::infinity() &&
-          time < std::numeric_limits<double>::infinity())) {
-      throw std::invalid_argument("ModeSchedule::appendEvent: event time is not finite");
-    }
-    if (!event_times_.empty() && !(time > event_times_.back())) {
-      throw std::invalid_argument("ModeSchedule::appendEvent: event time " +
-                                  std::to_string(time) + " does not exceed the last one (" +
-                                  std::to_string(event_times_.back()) + ")");
-    }
-    if (mode == modes_.back()) return;
-    event_times_.push_back(time);
-    modes_.push_back(mode);
-  }
+  void appendEvent(double time, ContactFlags mode);
 
   /// Event (switch) times, strictly increasing (n).
   const std::vector<double>& event_times() const { return event_times_; }
@@ -104,34 +73,13 @@ class ModeSchedule {
 
   /// Switch times inside the closed interval [@p t0, @p t1], increasing, written into @p out
   /// (cleared first; no allocation within its capacity). The MPC time grid puts a node at each.
-  void switchTimes(double t0, double t1, std::vector<double>* out) const {
-    out->clear();
-    auto it = std::lower_bound(event_times_.begin(), event_times_.end(), t0);
-    for (; it != event_times_.end() && *it <= t1; ++it) out->push_back(*it);
-  }
+  void switchTimes(double t0, double t1, std::vector<double>* out) const;
   /// As above, returning a new vector.
-  std::vector<double> switchTimes(double t0, double t1) const {
-    std::vector<double> out;
-    switchTimes(t0, t1, &out);
-    return out;
-  }
+  std::vector<double> switchTimes(double t0, double t1) const;
 
   /// The stance or swing phase of foot @p leg that is active at @p t: consecutive modes with the
   /// same flag for this leg form one phase. O(n), no allocation.
-  LegPhase legPhaseAt(int leg, double t) const {
-    const int i = modeIndexAt(t);
-    const bool flag = modes_[i].inContact(leg);
-    int first = i;
-    while (first > 0 && modes_[first - 1].inContact(leg) == flag) --first;
-    int last = i;
-    const int last_mode = static_cast<int>(modes_.size()) - 1;
-    while (last < last_mode && modes_[last + 1].inContact(leg) == flag) ++last;
-    LegPhase phase;
-    phase.in_contact = flag;
-    if (first > 0) phase.start_time = event_times_[first - 1];
-    if (last < last_mode) phase.end_time = event_times_[last];
-    return phase;
-  }
+  LegPhase legPhaseAt(int leg, double t) const;
 
   /// First lift-off of foot @p leg at a time ≥ @p t (the start of its next swing phase, or @p t
   /// itself if a swing starts exactly there); +∞ if none is scheduled.
@@ -140,18 +88,7 @@ class ModeSchedule {
   double nextTouchdownTime(int leg, double t) const { return nextChangeTime(leg, t, true); }
 
  private:
-  // First event ≥ t after which foot `leg` has contact flag `to_contact` while it did not have
-  // it before.
-  double nextChangeTime(int leg, double t, bool to_contact) const {
-    auto it = std::lower_bound(event_times_.begin(), event_times_.end(), t);
-    for (; it != event_times_.end(); ++it) {
-      const std::size_t i = static_cast<std::size_t>(it - event_times_.begin());
-      if (modes_[i + 1].inContact(leg) == to_contact && modes_[i].inContact(leg) != to_contact) {
-        return *it;
-      }
-    }
-    return std::numeric_limits<double>::infinity();
-  }
+  double nextChangeTime(int leg, double t, bool to_contact) const;
 
   std::vector<double> event_times_;
   std::vector<ContactFlags> modes_;

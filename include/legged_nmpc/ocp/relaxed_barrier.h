@@ -13,11 +13,11 @@
 /// required, any δ > 0 works).
 
 #include <cmath>
-#include <stdexcept>
 
-#include "legged_nmpc/common/config.h"
 
 namespace legged_nmpc {
+
+class ConfigNode;
 
 /// Parameters of the relaxed barrier.
 struct RelaxedBarrierSettings {
@@ -41,16 +41,7 @@ struct BarrierExpansion {
 class RelaxedBarrier {
  public:
   /// Throws std::invalid_argument unless μ > 0 and δ > 0.
-  explicit RelaxedBarrier(const RelaxedBarrierSettings& settings = {})
-      : mu_(settings.mu), delta_(settings.delta) {
-    if (!(mu_ > 0.0) || !std::isfinite(mu_)) {
-      throw std::invalid_argument("RelaxedBarrier: mu must be a finite number > 0");
-    }
-    if (!(delta_ > 0.0) || !std::isfinite(delta_)) {
-      throw std::invalid_argument("RelaxedBarrier: delta must be a finite number > 0");
-    }
-    log_delta_ = std::log(delta_);
-  }
+  explicit RelaxedBarrier(const RelaxedBarrierSettings& settings = {});
 
   /// B(z).
   double value(double z) const {

@@ -31,19 +31,15 @@
 /// Lifecycle: construct (allocates) → update() once per MPC iteration (no allocation while a
 /// leg has at most kReservedSwings swings in the window) → queries (never allocate).
 
-#include <algorithm>
 #include <array>
-#include <cmath>
-#include <limits>
-#include <stdexcept>
-#include <string>
 #include <vector>
 
-#include "legged_nmpc/common/config.h"
 #include "legged_nmpc/ocp/contact_flags.h"
 #include "legged_nmpc/ocp/mode_schedule.h"
 
 namespace legged_nmpc {
+
+class ConfigNode;
 
 /// Settings of the swing planner (defaults = docs/method_notes.md, reference defaults: Swing trajectory).
 struct SwingTrajectorySettings {
@@ -122,24 +118,7 @@ class SwingTrajectoryPlanner {
 
   /// Throws std::invalid_argument for swing_time_scale ≤ 0, touchdown_after_horizon ≤ 0,
   /// swing_height < 0 or a position_error_gain that is negative or not finite.
-  explicit SwingTrajectoryPlanner(const SwingTrajectorySettings& settings = {})
-      : settings_(settings) {
-    if (!(settings_.swing_time_scale > 0.0)) {
-      throw std::invalid_argument("SwingTrajectorySettings::swing_time_scale must be > 0");
-    }
-    if (!(settings_.touchdown_after_horizon > 0.0)) {
-      throw std::invalid_argument("SwingTrajectorySettings::touchdown_after_horizon must be > 0");
-    }
-    if (!(settings_.swing_height >= 0.0)) {
-      throw std::invalid_argument("SwingTrajectorySettings::swing_height must be >= 0");
-    }
-    if (!(settings_.position_error_gain >= 0.0) || !std::isfinite(settings_.position_error_gain)) {
-      throw std::invalid_argument(
-          "SwingTrajectorySettings::position_error_gain must be a finite number >= 0");
-    }
-    for (auto& swings : swings_) swings.reserve(kReservedSwings);
-    stance_heights_.fill(0.0);
-  }
+  explicit SwingTrajectoryPlanner(const SwingTrajectorySettings& settings = {});
 
   /// Plans every swing phase of @p schedule that overlaps [@p t0, @p t1].
   /// @p liftoff_heights (m, per leg): for a foot in swing at t0 its height at lift-off, else its
@@ -148,28 +127,7 @@ class SwingTrajectoryPlanner {
   /// t1 < t0.
   void update(const ModeSchedule& schedule, double t0, double t1,
               const std::array<double, kNumLegs>& liftoff_heights,
-              const std::array<double, kNumLegs>& ground_heights) {
-    if (!(t1 >= t0)) {
-      throw std::invalid_argument("SwingTrajectoryPlanner::update: t1 = " + std::to_string(t1) +
-                                  " is before t0 = " + std::to_string(t0));
-    }
-    for (int leg = 0; leg < kNumLegs; ++leg) {
-      std::vector<SwingPhase>& swings = swings_[leg];
-      swings.clear();
-      stance_heights_[leg] = liftoff_heights[leg];
-      double z_liftoff = liftoff_heights[leg];
-      double t = t0;
-      while (t <= t1) {
-        const LegPhase phase = schedule.legPhaseAt(leg, t);
-        if (!phase.in_contact) {
-          swings.push_back(makeSwing(phase, t0, t1, z_liftoff, ground_heights[leg]));
-          z_liftoff = ground_heights[leg];
-        }
-        if (!phase.hasEnd()) break;
-        t = phase.end_time;
-      }
-    }
-  }
+              const std::array<double, kNumLegs>& ground_heights);
   /// As above on flat ground at the lift-off heights (touchdown height = lift-off height).
   void update(const ModeSchedule& schedule, double t0, double t1,
               const std::array<double, kNumLegs>& liftoff_heights) {
@@ -178,33 +136,15 @@ class SwingTrajectoryPlanner {
 
   /// The planned swing of @p leg (0..3) that contains @p t (closed interval), or nullptr if the
   /// foot is in stance at t (or t is outside the planned window).
-  const SwingPhase* swingAt(int leg, double t) const {
-    const std::vector<SwingPhase>& swings = swings_[leg];
-    // Last swing with liftoff_time ≤ t.
-    auto it = std::upper_bound(
-        swings.begin(), swings.end(), t,
-        [](double time, const SwingPhase& swing) { return time < swing.liftoff_time; });
-    if (it == swings.begin()) return nullptr;
-    --it;
-    return t <= it->touchdown_time ? &*it : nullptr;
-  }
+  const SwingPhase* swingAt(int leg, double t) const;
 
   /// Height reference z(t) of foot @p leg (m): the swing spline in a swing, the stance height
   /// otherwise.
-  double zReference(int leg, double t) const {
-    if (const SwingPhase* swing = swingAt(leg, t)) return swing->height(t);
-    return stanceHeight(leg, t);
-  }
+  double zReference(int leg, double t) const;
   /// Vertical velocity reference ż(t) of foot @p leg (m/s) = v^REF of eq. (8b); 0 in stance.
-  double zVelocityReference(int leg, double t) const {
-    if (const SwingPhase* swing = swingAt(leg, t)) return swing->velocity(t);
-    return 0.0;
-  }
+  double zVelocityReference(int leg, double t) const;
   /// Apex time of the swing of @p leg containing @p t; NaN if the foot is not in swing at t.
-  double apexTime(int leg, double t) const {
-    if (const SwingPhase* swing = swingAt(leg, t)) return swing->apex_time;
-    return std::numeric_limits<double>::quiet_NaN();
-  }
+  double apexTime(int leg, double t) const;
 
   /// All planned swings of @p leg, by time.
   const std::vector<SwingPhase>& swings(int leg) const { return swings_[leg]; }
@@ -213,36 +153,9 @@ class SwingTrajectoryPlanner {
 
  private:
   SwingPhase makeSwing(const LegPhase& phase, double t0, double t1, double z_liftoff,
-                       double z_ground) const {
-    SwingPhase swing;
-    swing.liftoff_scheduled = phase.hasStart();
-    swing.touchdown_scheduled = phase.hasEnd();
-    swing.liftoff_time = phase.hasStart() ? phase.start_time : t0;
-    swing.touchdown_time =
-        phase.hasEnd() ? phase.end_time
-                       : std::max(t1, swing.liftoff_time) + settings_.touchdown_after_horizon;
-    swing.apex_time = 0.5 * (swing.liftoff_time + swing.touchdown_time);
-    swing.scaling =
-        std::min(1.0, (swing.touchdown_time - swing.liftoff_time) / settings_.swing_time_scale);
-    swing.liftoff_height = z_liftoff;
-    swing.apex_height = z_liftoff + swing.scaling * settings_.swing_height;
-    swing.touchdown_height = z_ground;
-    swing.liftoff_velocity = swing.scaling * settings_.liftoff_velocity;
-    swing.touchdown_velocity = swing.scaling * settings_.touchdown_velocity;
-    return swing;
-  }
+                       double z_ground) const;
 
-  // Height of a foot in stance at t: the ground height after the last swing before t, the
-  // lift-off height before the first one.
-  double stanceHeight(int leg, double t) const {
-    const std::vector<SwingPhase>& swings = swings_[leg];
-    double z = stance_heights_[leg];
-    for (const SwingPhase& swing : swings) {
-      if (swing.touchdown_time > t) break;
-      z = swing.touchdown_height;
-    }
-    return z;
-  }
+  double stanceHeight(int leg, double t) const;
 
   SwingTrajectorySettings settings_;
   std::array<std::vector<SwingPhase>, kNumLegs> swings_;
