@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "legged_nmpc/common/config.h"
+
 namespace legged_nmpc {
 namespace {
 

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 
+#include "legged_nmpc/common/config.h"
 #include "ocp/locomotion_test_setup.h"
 
 namespace legged_nmpc {

@@ -10,14 +10,15 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "legged_nmpc/common/config.h"
-#include "legged_nmpc/ocp/centroidal_dynamics.h"
+#include "legged_nmpc/ocp/centroidal_model_kind.h"
 #include "legged_nmpc/ocp/friction_cone.h"
 #include "legged_nmpc/ocp/relaxed_barrier.h"
 #include "legged_nmpc/ocp/state_input_layout.h"
 #include "legged_nmpc/ocp/swing_trajectory_planner.h"
 
 namespace legged_nmpc {
+
+class ConfigNode;
 
 /// Diagonal tracking weights, per block of s and u (state_input_layout.h). R is NOT stored as a
 /// matrix here: the foot-velocity weights are mapped to joint velocities with the leg Jacobian
