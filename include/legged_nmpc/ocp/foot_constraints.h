@@ -57,25 +57,7 @@ class FootConstraints {
   /// Returns the number of rows.
   static int evaluate(CentroidalDynamics& dynamics, const StateVector& s, const InputVector& u,
                       ContactFlags contacts, const SwingConstraintReference& ref,
-                      double position_gain, Residual* h) {
-    int row = 0;
-    for (int leg = 0; leg < kNumLegs; ++leg) {
-      const Eigen::Vector3d v = dynamics.footVelocity(s, u, leg);
-      if (contacts.inContact(leg)) {
-        h->segment<3>(row) = v;
-        row += 3;
-      } else {
-        h->segment<3>(row) = u.segment<3>(input_index::contactForce(leg));
-        (*h)(row + 3) = v.z() - ref.z_velocity(leg);
-        if (position_gain != 0.0) {
-          const double z = dynamics.footPosition(s, u, leg).z();  // cached kinematics
-          (*h)(row + 3) -= position_gain * (ref.z_position(leg) - z);
-        }
-        row += 4;
-      }
-    }
-    return row;
-  }
+                      double position_gain, Residual* h);
 
   /// h and its Jacobians: writes rows 0..n−1 of @p e (h), @p C (n×24, ∂h/∂s), @p D (n×24, ∂h/∂u)
   /// and returns n. The matrices must have at least n rows and 24 columns (not checked).

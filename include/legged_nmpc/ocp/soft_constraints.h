@@ -27,9 +27,7 @@
 /// contact pattern and the joint velocities), i.e. the tracking cost's references.
 
 #include <Eigen/Core>
-#include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "legged_nmpc/ocp/contact_flags.h"
 #include "legged_nmpc/ocp/friction_cone.h"
@@ -54,51 +52,16 @@ class SoftConstraints {
   SoftConstraints(const JointLimits& limits, bool use_position_limits, bool use_velocity_limits,
                   const FrictionConeSettings& cone, const RelaxedBarrierSettings& barrier,
                   BarrierCurvature cone_curvature = BarrierCurvature::kGaussNewton,
-                  bool recenter = false)
-      : limits_(limits),
-        use_position_(use_position_limits),
-        use_velocity_(use_velocity_limits),
-        cone_(cone, barrier),
-        barrier_(barrier),
-        cone_curvature_(cone_curvature),
-        recenter_(recenter) {}
+                  bool recenter = false);
 
   /// Whether the reference overloads recenter.
   bool recentered() const { return recenter_; }
 
   /// Penalty of the state terms (joint position limits).
-  double stateValue(const StateVector& s) const {
-    if (!use_position_) return 0.0;
-    double value = 0.0;
-    for (int j = 0; j < kNumJoints; ++j) {
-      const double q = s(state_index::kJointPositions + j);
-      if (std::isfinite(limits_.position_lower(j))) {
-        value += barrier_.value(q - limits_.position_lower(j));
-      }
-      if (std::isfinite(limits_.position_upper(j))) {
-        value += barrier_.value(limits_.position_upper(j) - q);
-      }
-    }
-    return value;
-  }
+  double stateValue(const StateVector& s) const;
 
   /// Penalty of the input terms (friction cones of the stance feet, joint velocity limits).
-  double inputValue(const InputVector& u, ContactFlags contacts) const {
-    double value = 0.0;
-    for (int leg = 0; leg < kNumLegs; ++leg) {
-      if (contacts.inContact(leg)) {
-        value += cone_.barrierValue(u.segment<3>(input_index::contactForce(leg)));
-      }
-    }
-    if (use_velocity_) {
-      for (int j = 0; j < kNumJoints; ++j) {
-        const double v = u(input_index::kJointVelocities + j);
-        const double lim = limits_.velocity(j);
-        if (std::isfinite(lim)) value += barrier_.value(v + lim) + barrier_.value(lim - v);
-      }
-    }
-    return value;
-  }
+  double inputValue(const InputVector& u, ContactFlags contacts) const;
 
   /// Adds @p weight × (value, gradient, Gauss-Newton Hessian) of the state terms; returns the
   /// unweighted value.
@@ -154,56 +117,19 @@ class SoftConstraints {
   }
 
   /// Gradient of the state terms at @p s (24) into @p g.
-  void stateGradient(const StateVector& s, StateVector* g) const {
-    g->setZero();
-    if (!use_position_) return;
-    for (int j = 0; j < kNumJoints; ++j) {
-      const int i = state_index::kJointPositions + j;
-      if (std::isfinite(limits_.position_lower(j))) {
-        (*g)(i) += barrier_.derivative(s(i) - limits_.position_lower(j));
-      }
-      if (std::isfinite(limits_.position_upper(j))) {
-        (*g)(i) -= barrier_.derivative(limits_.position_upper(j) - s(i));
-      }
-    }
-  }
+  void stateGradient(const StateVector& s, StateVector* g) const;
 
   /// Gradient of the input terms at @p u (24) for @p contacts into @p g.
-  void inputGradient(const InputVector& u, ContactFlags contacts, InputVector* g) const {
-    g->setZero();
-    for (int leg = 0; leg < kNumLegs; ++leg) {
-      if (!contacts.inContact(leg)) continue;
-      const int o = input_index::contactForce(leg);
-      g->segment<3>(o) = cone_.barrierModel(u.segment<3>(o)).gradient;
-    }
-    if (use_velocity_) {
-      for (int j = 0; j < kNumJoints; ++j) {
-        const int i = input_index::kJointVelocities + j;
-        const double lim = limits_.velocity(j);
-        if (!std::isfinite(lim)) continue;
-        (*g)(i) = barrier_.derivative(u(i) + lim) - barrier_.derivative(lim - u(i));
-      }
-    }
-  }
+  void inputGradient(const InputVector& u, ContactFlags contacts, InputVector* g) const;
 
   // ---------------------------------------------------------------- with a reference
   // Recentered about the reference if recentered(), else the plain penalties above.
 
   /// Penalty of the state terms at @p s, recentered about @p s_ref.
-  double stateValue(const StateVector& s, const StateVector& s_ref) const {
-    if (!recenter_) return stateValue(s);
-    StateVector g_ref;
-    stateGradient(s_ref, &g_ref);
-    return stateValue(s) - stateValue(s_ref) - g_ref.dot(s - s_ref);
-  }
+  double stateValue(const StateVector& s, const StateVector& s_ref) const;
 
   /// Penalty of the input terms at @p u, recentered about @p u_ref.
-  double inputValue(const InputVector& u, const InputVector& u_ref, ContactFlags contacts) const {
-    if (!recenter_) return inputValue(u, contacts);
-    InputVector g_ref;
-    inputGradient(u_ref, contacts, &g_ref);
-    return inputValue(u, contacts) - inputValue(u_ref, contacts) - g_ref.dot(u - u_ref);
-  }
+  double inputValue(const InputVector& u, const InputVector& u_ref, ContactFlags contacts) const;
 
   /// addStateQuadratic recentered about @p s_ref (same Hessian); returns the unweighted value.
   template <typename MatQ, typename VecQ>
@@ -231,15 +157,7 @@ class SoftConstraints {
 
   /// Smallest friction-cone margin μ_c f_z − sqrt(f_x² + f_y² + ε) over the stance feet (N);
   /// +inf if no foot is in contact.
-  double frictionMargin(const InputVector& u, ContactFlags contacts) const {
-    double margin = std::numeric_limits<double>::infinity();
-    for (int leg = 0; leg < kNumLegs; ++leg) {
-      if (contacts.inContact(leg)) {
-        margin = std::min(margin, cone_.value(u.segment<3>(input_index::contactForce(leg))));
-      }
-    }
-    return margin;
-  }
+  double frictionMargin(const InputVector& u, ContactFlags contacts) const;
 
   /// The friction cone.
   const FrictionCone& frictionCone() const { return cone_; }

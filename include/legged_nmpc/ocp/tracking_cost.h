@@ -16,57 +16,28 @@
 /// Gauss-Newton approximation (eq. 22) is the exact Hessian here.
 
 #include <Eigen/Core>
+#include <array>
 
-#include "legged_nmpc/model/configuration.h"
-#include "legged_nmpc/model/kinematics.h"
 #include "legged_nmpc/model/leg_frames.h"
-#include "legged_nmpc/model/robot_data.h"
-#include "legged_nmpc/model/robot_model.h"
 #include "legged_nmpc/ocp/state_input_layout.h"
 #include "legged_nmpc/ocp/task_settings.h"
 
 namespace legged_nmpc {
 
+class RobotModel;
+
 /// Q (24, diagonal) of @p w in the layout of s.
-inline StateVector stateWeightDiagonal(const TrackingWeights& w) {
-  StateVector q;
-  q.segment<3>(state_index::kComVelocity) = w.com_velocity;
-  q.segment<3>(state_index::kAngularMomentum) = w.angular_momentum;
-  q.segment<3>(state_index::kBasePosition) = w.base_position;
-  q.segment<3>(state_index::kBaseOrientation) = w.base_orientation;
-  q.segment<kNumJoints>(state_index::kJointPositions) = w.joint_positions;
-  return q;
-}
+StateVector stateWeightDiagonal(const TrackingWeights& w);
 
 /// R (24×24) of @p w with the foot-velocity weights mapped through the leg Jacobians
 /// @p leg_jacobians (4 × 3×3, foot velocity relative to the base per leg joint velocity).
-inline Eigen::Matrix<double, kInputDim, kInputDim> inputWeightMatrix(
-    const TrackingWeights& w, const std::array<Eigen::Matrix3d, kNumLegs>& leg_jacobians) {
-  Eigen::Matrix<double, kInputDim, kInputDim> R = Eigen::Matrix<double, kInputDim, kInputDim>::Zero();
-  for (int i = 0; i < 3 * kNumLegs; ++i) {
-    R(input_index::kContactForces + i, input_index::kContactForces + i) =
-        w.input_scaling * w.contact_forces(i);
-  }
-  for (int leg = 0; leg < kNumLegs; ++leg) {
-    const Eigen::Matrix3d W = (w.input_scaling * w.foot_velocities.segment<3>(3 * leg)).asDiagonal();
-    const Eigen::Matrix3d& J = leg_jacobians[leg];
-    const int o = input_index::jointVelocities(leg);
-    R.block<3, 3>(o, o) = J.transpose() * W * J;
-  }
-  return R;
-}
+Eigen::Matrix<double, kInputDim, kInputDim> inputWeightMatrix(
+    const TrackingWeights& w, const std::array<Eigen::Matrix3d, kNumLegs>& leg_jacobians);
 
 /// The leg Jacobians (4 × 3×3) of @p model at the standing configuration of @p legs (level base,
 /// so world = base axes): the foot velocity relative to the base per leg joint velocity.
-inline std::array<Eigen::Matrix3d, kNumLegs> nominalLegJacobians(const RobotModel& model,
-                                                                  const LegFrames& legs) {
-  RobotData data(model);
-  const Eigen::VectorXd q = neutralConfiguration(model, legs);
-  footJacobians(model, data, q);
-  std::array<Eigen::Matrix3d, kNumLegs> J;
-  for (int leg = 0; leg < kNumLegs; ++leg) J[leg] = legJacobian(data, leg);
-  return J;
-}
+std::array<Eigen::Matrix3d, kNumLegs> nominalLegJacobians(const RobotModel& model,
+                                                          const LegFrames& legs);
 
 /// The tracking cost (file comment). Immutable after construction; evaluation allocates nothing.
 class TrackingCost {
@@ -75,8 +46,7 @@ class TrackingCost {
 
   /// From the weights and the nominal leg Jacobians (nominalLegJacobians()).
   TrackingCost(const TrackingWeights& weights,
-               const std::array<Eigen::Matrix3d, kNumLegs>& leg_jacobians)
-      : q_diag_(stateWeightDiagonal(weights)), R_(inputWeightMatrix(weights, leg_jacobians)) {}
+               const std::array<Eigen::Matrix3d, kNumLegs>& leg_jacobians);
 
   /// Q diagonal (24).
   const StateVector& stateWeights() const { return q_diag_; }
