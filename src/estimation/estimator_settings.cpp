@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "legged_nmpc/estimation/state_estimator.h"
+#include "legged_nmpc/common/config.h"
 
 namespace legged_nmpc {
 namespace {

@@ -1,4 +1,5 @@
 #include "legged_nmpc/model/leg_frames.h"
+#include "legged_nmpc/common/config.h"
 
 #include <filesystem>
 #include <set>

@@ -2,6 +2,7 @@
 /// Strict reader of config/anymal_c/mpc.yaml (mpc_settings.h).
 
 #include "legged_nmpc/mpc/mpc_settings.h"
+#include "legged_nmpc/common/config.h"
 
 #include <algorithm>
 #include <cmath>

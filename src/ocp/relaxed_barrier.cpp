@@ -7,17 +7,6 @@
 
 namespace legged_nmpc {
 
-RelaxedBarrier::RelaxedBarrier(const RelaxedBarrierSettings& settings)
-    : mu_(settings.mu), delta_(settings.delta) {
-  if (!(mu_ > 0.0) || !std::isfinite(mu_)) {
-    throw std::invalid_argument("RelaxedBarrier: mu must be a finite number > 0");
-  }
-  if (!(delta_ > 0.0) || !std::isfinite(delta_)) {
-    throw std::invalid_argument("RelaxedBarrier: delta must be a finite number > 0");
-  }
-  log_delta_ = std::log(delta_);
-}
-
 RelaxedBarrierSettings loadRelaxedBarrierSettings(const ConfigNode& node) {
   node.expectKeys({"mu", "delta"});
   RelaxedBarrierSettings settings;

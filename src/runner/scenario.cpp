@@ -3,6 +3,7 @@
 /// anything, and every error names the file and the key.
 
 #include "legged_nmpc/runner/scenario.h"
+#include "legged_nmpc/common/config.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,5 @@
 #include "legged_nmpc/sim/sim_settings.h"
+#include "legged_nmpc/common/config.h"
 
 #include <cmath>
 #include <filesystem>

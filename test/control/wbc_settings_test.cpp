@@ -1,4 +1,5 @@
 #include "legged_nmpc/control/wbc_settings.h"
+#include "legged_nmpc/common/config.h"
 
 #include <gtest/gtest.h>
 

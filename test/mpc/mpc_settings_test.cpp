@@ -1,6 +1,7 @@
 /// Tests of the strict mpc.yaml reader (mpc_settings.h).
 
 #include "legged_nmpc/mpc/mpc_settings.h"
+#include "legged_nmpc/common/config.h"
 
 #include <gtest/gtest.h>
 

@@ -3,6 +3,7 @@
 /// issue's; they are not to be loosened.
 
 #include "legged_nmpc/runner/closed_loop.h"
+#include "legged_nmpc/common/config.h"
 
 #include <gtest/gtest.h>
 

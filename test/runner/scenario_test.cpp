@@ -2,6 +2,7 @@
 /// malformed input is rejected with a message naming the key.
 
 #include "legged_nmpc/runner/scenario.h"
+#include "legged_nmpc/common/config.h"
 
 #include <gtest/gtest.h>
 

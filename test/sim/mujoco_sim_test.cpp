@@ -4,6 +4,7 @@
 // twin simulations (bit-identical trajectories) and sample statistics of seeded noise.
 
 #include "legged_nmpc/sim/mujoco_sim.h"
+#include "legged_nmpc/common/config.h"
 
 #include <gtest/gtest.h>
 

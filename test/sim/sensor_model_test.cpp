@@ -17,6 +17,7 @@
 #include <mujoco/mujoco.h>
 
 #include "legged_nmpc/model/leg_frames.h"
+#include "legged_nmpc/common/config.h"
 #include "legged_nmpc/sim/mujoco_sim.h"
 #include "legged_nmpc/sim/sim_settings.h"
 

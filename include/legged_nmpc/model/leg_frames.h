@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "legged_nmpc/common/config.h"
-
 namespace legged_nmpc {
+
+class ConfigNode;  // common/config.h (yaml-cpp): only loadLegFrames(const ConfigNode&) needs it
 
 /// Joints per leg: every leg is a HAA-HFE-KFE chain (the 3x3 leg Jacobians rely on it).
 inline constexpr int kJointsPerLeg = 3;

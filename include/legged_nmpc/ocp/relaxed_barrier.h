@@ -13,7 +13,7 @@
 /// required, any δ > 0 works).
 
 #include <cmath>
-
+#include <stdexcept>
 
 namespace legged_nmpc {
 
@@ -40,8 +40,18 @@ struct BarrierExpansion {
 /// construction.
 class RelaxedBarrier {
  public:
-  /// Throws std::invalid_argument unless μ > 0 and δ > 0.
-  explicit RelaxedBarrier(const RelaxedBarrierSettings& settings = {});
+  /// Throws std::invalid_argument unless μ > 0 and δ > 0. Inline: built per constraint set, and
+  /// with constant settings the compiler folds ln δ and the branch constants.
+  explicit RelaxedBarrier(const RelaxedBarrierSettings& settings = {})
+      : mu_(settings.mu), delta_(settings.delta) {
+    if (!(mu_ > 0.0) || !std::isfinite(mu_)) {
+      throw std::invalid_argument("RelaxedBarrier: mu must be a finite number > 0");
+    }
+    if (!(delta_ > 0.0) || !std::isfinite(delta_)) {
+      throw std::invalid_argument("RelaxedBarrier: delta must be a finite number > 0");
+    }
+    log_delta_ = std::log(delta_);
+  }
 
   /// B(z).
   double value(double z) const {
