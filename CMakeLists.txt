@@ -129,6 +129,11 @@ target_link_libraries(legged_nmpc_core
   PUBLIC Eigen3::Eigen Threads::Threads yaml-cpp
   PRIVATE ${urdfdom_LIBRARIES})
 target_compile_definitions(legged_nmpc_core PUBLIC EIGEN_MPL2_ONLY)
+# Every TU of the core parses Eigen and the standard library: parse them once (a precompiled
+# header, PRIVATE: consumers and the installed headers are unaffected).
+set(LEGGED_NMPC_PCH_HEADERS <Eigen/Core> <Eigen/Geometry> <algorithm> <array> <cmath> <memory>
+  <string> <vector>)
+target_precompile_headers(legged_nmpc_core PRIVATE ${LEGGED_NMPC_PCH_HEADERS})
 if(LEGGED_NMPC_NATIVE)
   # AVX-512 off even where the CPU has it: with 512-bit packets Eigen's small fixed-size model
   # code and the 24-wide QP blocks run no faster, and GCC 12 warns a lot. AVX2 + FMA is what the
@@ -331,6 +336,18 @@ if(LEGGED_NMPC_BUILD_TESTS)
       LEGGED_NMPC_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
     gtest_discover_tests(${_target} TEST_PREFIX "${_area}/" DISCOVERY_MODE PRE_TEST
       WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} PROPERTIES TIMEOUT 600)
+    # One precompiled header (Eigen, gtest, yaml-cpp, the standard library) shared by every
+    # suite with the same flags: each of the ~75 test TUs would otherwise parse them again. The
+    # viewer test has its own definitions, so it compiles without.
+    if(NOT _name STREQUAL "viewer_test")
+      if(NOT _legged_nmpc_test_pch_host)
+        target_precompile_headers(${_target} PRIVATE ${LEGGED_NMPC_PCH_HEADERS}
+          <gtest/gtest.h> <yaml-cpp/yaml.h> <functional> <random>)
+        set(_legged_nmpc_test_pch_host ${_target})
+      else()
+        target_precompile_headers(${_target} REUSE_FROM ${_legged_nmpc_test_pch_host})
+      endif()
+    endif()
   endforeach()
 
   # The viewer test (test/apps/viewer_test.cpp) runs legged_nmpc_run --viewer under xvfb-run.

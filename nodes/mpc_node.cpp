@@ -78,11 +78,7 @@ class MpcNode {
  public:
   MpcNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
     const std::string config = std::string(LEGGED_NMPC_SOURCE_DIR) + "/config/anymal_c/";
-    const std::string pacing = pnh.param<std::string>("pacing", "realtime");
-    if (pacing != "realtime" && pacing != "lockstep") {
-      throw std::invalid_argument("~pacing is '" + pacing + "', expected realtime or lockstep");
-    }
-    lockstep_ = pacing == "lockstep";
+    lockstep_ = lockstepPacing(pnh);
     legs_ = loadLegFrames(pnh.param<std::string>("robot_yaml", config + "robot.yaml"));
     const TaskSettings task = loadTaskSettings(pnh.param<std::string>("task_yaml",
                                                                       config + "task.yaml"));
@@ -133,7 +129,7 @@ class MpcNode {
     solver_thread_ = std::thread([this] { solverLoop(); });
     ROS_INFO("mpc: %s pacing, %g Hz (every %ld steps), then %s at (%.2f, %.2f, %.2f) after "
              "%.2f s",
-             pacing.c_str(), settings.rate_hz, period_, start_gait_.c_str(),
+             lockstep_ ? "lockstep" : "realtime", settings.rate_hz, period_, start_gait_.c_str(),
              start_command_.forward, start_command_.lateral, start_command_.yaw_rate,
              stand_time_);
   }

@@ -77,11 +77,7 @@ class MujocoSimNode {
     std::string scene = pnh.param<std::string>("scene", source_dir + "/urdf/scene.xml");
     const std::string robot_yaml =
         pnh.param<std::string>("robot_yaml", source_dir + "/config/anymal_c/robot.yaml");
-    const std::string pacing = pnh.param<std::string>("pacing", "realtime");
-    if (pacing != "realtime" && pacing != "lockstep") {
-      throw std::invalid_argument("~pacing is '" + pacing + "', expected realtime or lockstep");
-    }
-    lockstep_ = pacing == "lockstep";
+    lockstep_ = lockstepPacing(pnh);
     // 20 ms: two MPC periods of slack for a wbc that is briefly starved on a loaded machine.
     torque_timeout_ = pnh.param("torque_timeout", 0.02);
     damping_ = pnh.param("damping", 5.0);
@@ -152,7 +148,7 @@ class MujocoSimNode {
     contact_msg_.force.resize(4);
     sensors_msg_.header.frame_id = "base";
     ROS_INFO("mujoco_sim: %s, %s pacing, dt %.4f s, torque timeout %.3f s, sensor noise %s",
-             scene.c_str(), pacing.c_str(), sim_->timestep(), torque_timeout_,
+             scene.c_str(), lockstep_ ? "lockstep" : "realtime", sim_->timestep(), torque_timeout_,
              settings.sensor_noise ? ("on (" + sensors_yaml + ", scale " +
                                       std::to_string(noise_scale) + ")").c_str()
                                    : "off");

@@ -7,8 +7,20 @@
 #include <ros/ros.h>
 
 #include <exception>
+#include <stdexcept>
+#include <string>
 
 namespace legged_nmpc {
+
+/// ~pacing of the simulator and the controller nodes: true for "lockstep", false for "realtime"
+/// (the default); anything else stops the node with a message naming the value.
+inline bool lockstepPacing(const ros::NodeHandle& pnh) {
+  const std::string pacing = pnh.param<std::string>("pacing", "realtime");
+  if (pacing != "realtime" && pacing != "lockstep") {
+    throw std::invalid_argument("~pacing is '" + pacing + "', expected realtime or lockstep");
+  }
+  return pacing == "lockstep";
+}
 
 /// Runs node class @p Node as process @p name; @p run(node) is its loop (e.g. ros::spin()).
 template <typename Node, typename Run>

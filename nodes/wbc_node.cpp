@@ -100,11 +100,7 @@ class WbcNode {
  public:
   WbcNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : nh_(nh) {
     const std::string config = std::string(LEGGED_NMPC_SOURCE_DIR) + "/config/anymal_c/";
-    const std::string pacing = pnh.param<std::string>("pacing", "realtime");
-    if (pacing != "realtime" && pacing != "lockstep") {
-      throw std::invalid_argument("~pacing is '" + pacing + "', expected realtime or lockstep");
-    }
-    lockstep_ = pacing == "lockstep";
+    lockstep_ = lockstepPacing(pnh);
     legs_ = loadLegFrames(pnh.param<std::string>("robot_yaml", config + "robot.yaml"));
     const WbcSettings wbc_settings =
         loadWbcSettings(pnh.param<std::string>("wbc_yaml", config + "wbc.yaml"));
@@ -164,7 +160,7 @@ class WbcNode {
     }
     wait_timer_ = nh.createWallTimer(ros::WallDuration(0.05), &WbcNode::onWaitTimer, this);
     ROS_INFO("wbc: %s pacing, MPC every %ld steps, latency %ld steps, estimator %s",
-             pacing.c_str(), mpc_period_, latency_steps_, to_string(kind_));
+             lockstep_ ? "lockstep" : "realtime", mpc_period_, latency_steps_, to_string(kind_));
   }
 
  private:
