@@ -11,7 +11,7 @@
 #include "bench_common.h"
 #include "legged_nmpc/model/leg_frames.h"
 #include "legged_nmpc/model/robot_model.h"
-#include "legged_nmpc/ocp/centroidal_dynamics.h"
+#include "legged_nmpc/ocp/dynamics/centroidal_dynamics.h"
 #include "legged_nmpc/testing/centroidal_dynamics_reference.h"
 #include "legged_nmpc/ocp/locomotion_problem.h"
 

@@ -17,8 +17,8 @@
 #include <legged_nmpc/MpcPolicy.h>
 
 #include "legged_nmpc/mpc/policy.h"
-#include "legged_nmpc/ocp/contact_flags.h"
-#include "legged_nmpc/ocp/state_input_layout.h"
+#include "legged_nmpc/ocp/gait/contact_flags.h"
+#include "legged_nmpc/ocp/dynamics/state_input_layout.h"
 
 namespace legged_nmpc {
 namespace ros_conversions {

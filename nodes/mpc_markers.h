@@ -26,7 +26,7 @@
 #include "legged_nmpc/model/robot_data.h"
 #include "legged_nmpc/model/robot_model.h"
 #include "legged_nmpc/mpc/policy.h"
-#include "legged_nmpc/ocp/state_input_layout.h"
+#include "legged_nmpc/ocp/dynamics/state_input_layout.h"
 
 namespace legged_nmpc {
 

@@ -63,8 +63,8 @@
 #include "legged_nmpc/mpc/mpc.h"
 #include "legged_nmpc/mpc/mpc_settings.h"
 #include "legged_nmpc/runner/settings_check.h"
-#include "legged_nmpc/ocp/gait.h"
-#include "legged_nmpc/ocp/measured_state.h"
+#include "legged_nmpc/ocp/gait/gait.h"
+#include "legged_nmpc/ocp/dynamics/measured_state.h"
 #include "legged_nmpc/ocp/task_settings.h"
 #include "legged_nmpc/sim/sim_settings.h"
 

@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-#include "legged_nmpc/ocp/gait.h"
+#include "legged_nmpc/ocp/gait/gait.h"
 #include "legged_nmpc/runner/keyboard_map.h"
 
 namespace {

@@ -2,7 +2,7 @@
 # A mode is the set of feet IN CONTACT, in leg order LF, RF, LH, RH joined by '_';
 # STANCE = all four, FLY = none. Mode k is active on [switching_times[k], switching_times[k+1])
 # of one cycle; the times start at 0 and the cycle duration is the last time (s).
-# Read by loadGaitLibrary (include/legged_nmpc/ocp/gait.h); every key is required.
+# Read by loadGaitLibrary (include/legged_nmpc/ocp/gait/gait.h); every key is required.
 gaits:
   stance:
     modes: [STANCE]

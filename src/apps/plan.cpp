@@ -21,8 +21,8 @@
 #include <vector>
 
 #include "legged_nmpc/model/model.h"
-#include "legged_nmpc/ocp/gait.h"
-#include "legged_nmpc/ocp/gait_schedule.h"
+#include "legged_nmpc/ocp/gait/gait.h"
+#include "legged_nmpc/ocp/gait/gait_schedule.h"
 #include "legged_nmpc/ocp/locomotion_plan.h"
 #include "legged_nmpc/ocp/locomotion_problem.h"
 #include "legged_nmpc/ocp/task_settings.h"

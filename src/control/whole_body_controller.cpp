@@ -15,7 +15,7 @@
 #include "legged_nmpc/model/kinematics.h"
 #include "legged_nmpc/model/leg_frames.h"
 #include "legged_nmpc/model/rnea.h"
-#include "legged_nmpc/ocp/measured_state.h"
+#include "legged_nmpc/ocp/dynamics/measured_state.h"
 
 namespace legged_nmpc {
 

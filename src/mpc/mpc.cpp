@@ -11,7 +11,7 @@
 #include "legged_nmpc/model/robot_model.h"
 #include "legged_nmpc/mpc/warm_start.h"
 #include "legged_nmpc/ocp/locomotion_problem.h"
-#include "legged_nmpc/ocp/reference_generator.h"
+#include "legged_nmpc/ocp/reference/reference_generator.h"
 #include "legged_nmpc/solver/sqp_settings.h"
 #include "legged_nmpc/solver/sqp_solver.h"
 

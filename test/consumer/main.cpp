@@ -20,9 +20,9 @@
 #include "legged_nmpc/model/model.h"
 #include "legged_nmpc/mpc/mpc.h"
 #include "legged_nmpc/mpc/mpc_settings.h"
-#include "legged_nmpc/ocp/gait.h"
+#include "legged_nmpc/ocp/gait/gait.h"
 #include "legged_nmpc/ocp/locomotion_problem.h"
-#include "legged_nmpc/ocp/reference_generator.h"
+#include "legged_nmpc/ocp/reference/reference_generator.h"
 #include "legged_nmpc/ocp/task_settings.h"
 
 namespace {

@@ -11,7 +11,7 @@
 #include <utility>
 
 #include "legged_nmpc/ocp/locomotion_problem.h"
-#include "legged_nmpc/ocp/reference_generator.h"
+#include "legged_nmpc/ocp/reference/reference_generator.h"
 #include "ocp/locomotion_test_setup.h"
 
 namespace legged_nmpc {

@@ -11,7 +11,7 @@
 
 #include "legged_nmpc/model/leg_frames.h"
 #include "legged_nmpc/model/robot_model.h"
-#include "legged_nmpc/ocp/state_input_layout.h"
+#include "legged_nmpc/ocp/dynamics/state_input_layout.h"
 
 namespace legged_nmpc::testing {
 

@@ -13,9 +13,9 @@
 #include "legged_nmpc/model/leg_frames.h"
 #include "legged_nmpc/model/robot_model.h"
 #include "legged_nmpc/model/model.h"
-#include "legged_nmpc/ocp/centroidal_dynamics.h"
-#include "legged_nmpc/ocp/gait.h"
-#include "legged_nmpc/ocp/gait_schedule.h"
+#include "legged_nmpc/ocp/dynamics/centroidal_dynamics.h"
+#include "legged_nmpc/ocp/gait/gait.h"
+#include "legged_nmpc/ocp/gait/gait_schedule.h"
 #include "legged_nmpc/ocp/task_settings.h"
 
 namespace legged_nmpc::test {

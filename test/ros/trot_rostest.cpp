@@ -28,7 +28,7 @@
 
 #include "legged_nmpc/control/wbc_settings.h"
 #include "legged_nmpc/mpc/mpc_settings.h"
-#include "legged_nmpc/ocp/gait.h"
+#include "legged_nmpc/ocp/gait/gait.h"
 #include "legged_nmpc/runner/run_metrics.h"
 #include "ros/ros_test_utils.h"
 

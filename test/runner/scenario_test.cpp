@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "legged_nmpc/ocp/gait.h"
+#include "legged_nmpc/ocp/gait/gait.h"
 
 namespace legged_nmpc {
 namespace {

@@ -33,12 +33,12 @@
 
 #include "legged_nmpc/mpc/mpc_settings.h"
 #include "legged_nmpc/mpc/policy.h"
-#include "legged_nmpc/ocp/command_ramp.h"
-#include "legged_nmpc/ocp/contact_flags.h"
-#include "legged_nmpc/ocp/gait.h"
-#include "legged_nmpc/ocp/gait_schedule.h"
-#include "legged_nmpc/ocp/mode_schedule.h"
-#include "legged_nmpc/ocp/state_input_layout.h"
+#include "legged_nmpc/ocp/reference/command_ramp.h"
+#include "legged_nmpc/ocp/gait/contact_flags.h"
+#include "legged_nmpc/ocp/gait/gait.h"
+#include "legged_nmpc/ocp/gait/gait_schedule.h"
+#include "legged_nmpc/ocp/gait/mode_schedule.h"
+#include "legged_nmpc/ocp/dynamics/state_input_layout.h"
 #include "legged_nmpc/ocp/task_settings.h"
 #include "legged_nmpc/solver/sqp_result.h"
 

@@ -15,7 +15,7 @@
 #include <string>
 
 #include "legged_nmpc/common/config.h"
-#include "legged_nmpc/ocp/command_ramp.h"
+#include "legged_nmpc/ocp/reference/command_ramp.h"
 #include "legged_nmpc/solver/sqp_settings.h"
 
 namespace legged_nmpc {

@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "legged_nmpc/ocp/contact_flags.h"
-#include "legged_nmpc/ocp/state_input_layout.h"
+#include "legged_nmpc/ocp/gait/contact_flags.h"
+#include "legged_nmpc/ocp/dynamics/state_input_layout.h"
 
 namespace legged_nmpc {
 

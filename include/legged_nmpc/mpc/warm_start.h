@@ -23,8 +23,8 @@
 #include <vector>
 
 #include "legged_nmpc/mpc/policy.h"
-#include "legged_nmpc/ocp/contact_flags.h"
-#include "legged_nmpc/ocp/state_input_layout.h"
+#include "legged_nmpc/ocp/gait/contact_flags.h"
+#include "legged_nmpc/ocp/dynamics/state_input_layout.h"
 
 namespace legged_nmpc {
 

@@ -13,8 +13,8 @@
 #include <limits>
 #include <vector>
 
-#include "legged_nmpc/ocp/centroidal_dynamics.h"
-#include "legged_nmpc/ocp/contact_flags.h"
+#include "legged_nmpc/ocp/dynamics/centroidal_dynamics.h"
+#include "legged_nmpc/ocp/gait/contact_flags.h"
 #include "legged_nmpc/ocp/locomotion_problem.h"
 #include "legged_nmpc/solver/sqp_result.h"
 

@@ -10,11 +10,11 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "legged_nmpc/ocp/centroidal_model_kind.h"
-#include "legged_nmpc/ocp/friction_cone.h"
-#include "legged_nmpc/ocp/relaxed_barrier.h"
-#include "legged_nmpc/ocp/state_input_layout.h"
-#include "legged_nmpc/ocp/swing_trajectory_planner.h"
+#include "legged_nmpc/ocp/dynamics/centroidal_model_kind.h"
+#include "legged_nmpc/ocp/cost/friction_cone.h"
+#include "legged_nmpc/ocp/cost/relaxed_barrier.h"
+#include "legged_nmpc/ocp/dynamics/state_input_layout.h"
+#include "legged_nmpc/ocp/reference/swing_trajectory_planner.h"
 
 namespace legged_nmpc {
 

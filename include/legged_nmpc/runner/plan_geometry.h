@@ -5,7 +5,7 @@
 /// support polygon of its stance feet, all in the world frame (m, N).
 ///
 /// The plan's foot positions are not stored in the policy: they follow from each node's state
-/// s_k = [v_com, L/m, p_WB, θ_WB ZYX, q_j] (ocp/state_input_layout.h) through the model's
+/// s_k = [v_com, L/m, p_WB, θ_WB ZYX, q_j] (ocp/dynamics/state_input_layout.h) through the model's
 /// forward kinematics with the configuration q_k = [p_WB, θ_WB, q_j] = s_k[6..23].
 
 #include <Eigen/Core>

@@ -7,7 +7,7 @@
 
 #include "legged_nmpc/control/wbc_settings.h"
 #include "legged_nmpc/mpc/mpc_settings.h"
-#include "legged_nmpc/ocp/gait.h"
+#include "legged_nmpc/ocp/gait/gait.h"
 
 namespace legged_nmpc {
 

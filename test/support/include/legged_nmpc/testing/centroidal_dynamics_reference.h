@@ -20,8 +20,8 @@
 #include "legged_nmpc/model/kinematics.h"
 #include "legged_nmpc/model/robot_data.h"
 #include "legged_nmpc/model/robot_model.h"
-#include "legged_nmpc/ocp/centroidal_dynamics.h"
-#include "legged_nmpc/ocp/state_input_layout.h"
+#include "legged_nmpc/ocp/dynamics/centroidal_dynamics.h"
+#include "legged_nmpc/ocp/dynamics/state_input_layout.h"
 
 namespace legged_nmpc {
 

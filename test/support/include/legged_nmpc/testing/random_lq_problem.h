@@ -62,7 +62,7 @@ inline void fillRandomLqProblem(const std::vector<int>& nc, std::mt19937& rng,
 /// Equality pattern of one legged-robot stage with 4 legs, inputs u = [f (12); v_j (12)] (3
 /// force components and 3 joint velocities per leg, leg-major): per stance leg 3 foot-velocity
 /// rows, per swing leg 3 "force = 0" rows and 1 normal-velocity row, stacked leg by leg (the
-/// layout of ocp/foot_constraints.h). Velocity rows have dense random C and random D on all
+/// layout of ocp/cost/foot_constraints.h). Velocity rows have dense random C and random D on all
 /// joint-velocity inputs and zero D on the forces (the full-centroidal model's base twist
 /// couples every joint velocity); force rows are unit rows of D with C = 0. Fills C, D, e and
 /// sets nc for @p stance (one flag per leg). Requires nu = 24 and nc_max >= 16 - #stance.
