@@ -134,11 +134,6 @@ target_compile_definitions(legged_nmpc_core PUBLIC EIGEN_MPL2_ONLY)
 set(LEGGED_NMPC_PCH_HEADERS <Eigen/Core> <Eigen/Geometry> <algorithm> <array> <cmath> <memory>
   <string> <vector>)
 target_precompile_headers(legged_nmpc_core PRIVATE ${LEGGED_NMPC_PCH_HEADERS})
-# The suites, tools and benchmarks also precompile the core's own headers (the MuJoCo-free ones):
-# each suite includes a good part of them, ~4 s of parsing for all.
-file(GLOB_RECURSE LEGGED_NMPC_PCH_CORE_HEADERS CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/include/legged_nmpc/*.h)
-list(FILTER LEGGED_NMPC_PCH_CORE_HEADERS EXCLUDE REGEX "/legged_nmpc/(sim|runner)/")
 if(LEGGED_NMPC_NATIVE)
   # AVX-512 off even where the CPU has it: with 512-bit packets Eigen's small fixed-size model
   # code and the 24-wide QP blocks run no faster, and GCC 12 warns a lot. AVX2 + FMA is what the
@@ -158,7 +153,6 @@ if(mujoco_FOUND AND LEGGED_NMPC_SIM_SOURCES)
   add_library(legged_nmpc::sim ALIAS legged_nmpc_sim)
   set_target_properties(legged_nmpc_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME legged_nmpc_sim)
   target_link_libraries(legged_nmpc_sim PUBLIC legged_nmpc_core mujoco::mujoco)
-  target_precompile_headers(legged_nmpc_sim REUSE_FROM legged_nmpc_core)
 endif()
 
 # ---------------------------------------------------------------------------------------------
@@ -350,7 +344,7 @@ if(LEGGED_NMPC_BUILD_TESTS)
     if(NOT _name STREQUAL "viewer_test")
       if(NOT _legged_nmpc_test_pch_host)
         target_precompile_headers(${_target} PRIVATE ${LEGGED_NMPC_PCH_HEADERS}
-          <gtest/gtest.h> <yaml-cpp/yaml.h> <functional> <random> ${LEGGED_NMPC_PCH_CORE_HEADERS})
+          <gtest/gtest.h> <yaml-cpp/yaml.h> <functional> <random>)
         set(_legged_nmpc_test_pch_host ${_target})
       else()
         target_precompile_headers(${_target} REUSE_FROM ${_legged_nmpc_test_pch_host})
@@ -398,7 +392,5 @@ if(LEGGED_NMPC_BUILD_BENCHMARKS)
     endif()
     target_compile_definitions(legged_nmpc_bench PRIVATE
       LEGGED_NMPC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-    target_precompile_headers(legged_nmpc_bench PRIVATE ${LEGGED_NMPC_PCH_HEADERS}
-      <benchmark/benchmark.h> ${LEGGED_NMPC_PCH_CORE_HEADERS})
   endif()
 endif()
