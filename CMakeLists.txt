@@ -153,6 +153,7 @@ if(mujoco_FOUND AND LEGGED_NMPC_SIM_SOURCES)
   add_library(legged_nmpc::sim ALIAS legged_nmpc_sim)
   set_target_properties(legged_nmpc_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME legged_nmpc_sim)
   target_link_libraries(legged_nmpc_sim PUBLIC legged_nmpc_core mujoco::mujoco)
+  target_precompile_headers(legged_nmpc_sim REUSE_FROM legged_nmpc_core)
 endif()
 
 # ---------------------------------------------------------------------------------------------
@@ -392,5 +393,7 @@ if(LEGGED_NMPC_BUILD_BENCHMARKS)
     endif()
     target_compile_definitions(legged_nmpc_bench PRIVATE
       LEGGED_NMPC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    target_precompile_headers(legged_nmpc_bench PRIVATE ${LEGGED_NMPC_PCH_HEADERS}
+      <benchmark/benchmark.h>)
   endif()
 endif()
