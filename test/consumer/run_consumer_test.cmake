@@ -26,19 +26,20 @@ list(LENGTH installed_headers header_count)
 if(header_count LESS 20)
   message(FATAL_ERROR "only ${header_count} headers installed under ${prefix}/include")
 endif()
-foreach(header ${installed_headers})
-  file(STRINGS "${header}" hits REGEX "#include.*(umfpack|cholmod|suitesparse|gtest|benchmark/)")
-  if(hits)
-    message(FATAL_ERROR "installed header ${header} includes a test dependency: ${hits}")
-  endif()
-endforeach()
+# Fails if a line of one of @p files matches @p regex; @p what says what such a line is.
+function(forbid_lines files regex what)
+  foreach(f ${files})
+    file(STRINGS "${f}" hits REGEX "${regex}")
+    if(hits)
+      message(FATAL_ERROR "${f} ${what}: ${hits}")
+    endif()
+  endforeach()
+endfunction()
+forbid_lines("${installed_headers}" "#include.*(umfpack|cholmod|suitesparse|gtest|benchmark/)"
+  "(installed header) includes a test dependency")
 file(GLOB exported "${prefix}/lib*/cmake/legged_nmpc/*.cmake")
-foreach(f ${exported})
-  file(STRINGS "${f}" hits REGEX "(umfpack|cholmod|suitesparse|gtest)")
-  if(hits)
-    message(FATAL_ERROR "the exported package ${f} references a test dependency: ${hits}")
-  endif()
-endforeach()
+forbid_lines("${exported}" "(umfpack|cholmod|suitesparse|gtest)"
+  "(exported package) references a test dependency")
 
 run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/test/consumer" -B "${build}"
     -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=${BUILD_TYPE}
